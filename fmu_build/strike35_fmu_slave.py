@@ -122,6 +122,11 @@ from strike_fmu.scenario import scenario_from_dict  # noqa: E402
 STATE_HEADER = b"STRIKE35-FMU-STATE-1\n"
 #: Relative tolerance (1) on the master's communication time against the FMU's own clock.
 TIME_MATCH_RTOL = 1e-9
+#: Communication times are taken on this grid (s): masters that count integer nanoseconds
+#: (libcosim, ecos) and masters that add up floating-point steps (fmpy) then hand the
+#: integrator bit-identical end times, so one communication grid gives one run in every master
+#: (the integrator ends a step at the communication time when an event lies beyond it).
+TIME_GRID = 1e-9
 
 LOG_SETUP = "strike35.setup"
 LOG_EVENTS = "strike35.events"
@@ -320,10 +325,11 @@ class Strike35(Fmi2Slave):
             return False
         if not self._apply_inputs():
             return False
+        end = round((local + step_size) / TIME_GRID) * TIME_GRID
         try:
-            sim.advance_to(local + step_size)
+            sim.advance_to(end)
             if sim.finished:  # stopped inside the step: the frozen body's clock runs on
-                sim.advance_to(local + step_size)
+                sim.advance_to(end)
         except (NonFiniteStateError, SimulationError, FloatingPointError) as error:
             return self._fail(f"step from t = {current_time:.9g} s to "
                               f"{current_time + step_size:.9g} s failed: {error}")

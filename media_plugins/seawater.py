@@ -113,6 +113,10 @@ WATER_COLUMN_MODEL = CoefficientTable(
 )
 
 _P_ATM = PHYSICAL_CONSTANTS.value("p_atm")
+#: Allowance (m) on the nose being below the mudline in the diagnostics: the state of the
+#: ``seabed_impact`` event row puts the lowest point on the mudline only to within the event
+#: time tolerance times the speed (about 1e-9 m); numerical, not physical.
+MUDLINE_ROUND_OFF = 1.0e-6
 _G = PHYSICAL_CONSTANTS.value("g")
 #: Output codes of the flow regime column ``regime``.
 REGIME_CODES = {"not in water": 0, "supercavitating": 1, "partially cavitating": 2,
@@ -478,19 +482,21 @@ class Seawater(Medium):
                     * self.cx0 * (1.0 + sigma) * ua * abs(ua)
             self._add_planing(forces, k, rc, offset, weights, f)
         self._m_entry = 0.0
-        if self.wetting_depth and k.t >= self.t_entry and ua > 0.0:
+        if self.wetting_depth and self.t_entry <= k.t < self.t_wetted and ua > 0.0:
+            # until the nose_wetted event (not until the penetration reaches the wetting depth)
+            # the slamming force stays on, at its last value beyond the wetting depth within the
+            # integrator step that crosses it: the event ends that step, no jump in between
             depth_tip = k.nose_depth
-            h = max(depth_tip, 0.0) / max(-k.axis_z, self.sine_floor)
-            if h < self.wetting_depth:
-                theory = self.params["entry_theory"]
-                nose_len = self.nose_length or None
-                c = water_entry.wetted_radius(h, self.nose_shape, self.nose_radius, nose_len,
-                                              theory, entry_speed=self.entry_speed)
-                self._m_entry = float(water_entry.entry_added_mass(c, self.rho))
-                slope_m = float(water_entry.entry_added_mass_slope(
-                    h, self.nose_shape, self.nose_radius, nose_len, self.rho, theory,
-                    entry_speed=self.entry_speed))
-                forces[0, 0] -= slope_m * ua * ua
+            h = min(max(depth_tip, 0.0) / max(-k.axis_z, self.sine_floor), self.wetting_depth)
+            theory = self.params["entry_theory"]
+            nose_len = self.nose_length or None
+            c = water_entry.wetted_radius(h, self.nose_shape, self.nose_radius, nose_len,
+                                          theory, entry_speed=self.entry_speed)
+            self._m_entry = float(water_entry.entry_added_mass(c, self.rho))
+            slope_m = float(water_entry.entry_added_mass_slope(
+                h, self.nose_shape, self.nose_radius, nose_len, self.rho, theory,
+                entry_speed=self.entry_speed))
+            forces[0, 0] -= slope_m * ua * ua
         if self.state_names and bubble_r > 0.0 and self.phase(k.t) == "sealed":
             rdot = float(k.state[1])
             # eq. 17 with V_w − V = −(velocity relative to the water), at the base
@@ -566,7 +572,7 @@ class Seawater(Medium):
             axis = np.array([1 - 2 * (q2 * q2 + q3 * q3) / nn, 2 * (q1 * q2 + q0 * q3) / nn,
                              2 * (q1 * q3 - q0 * q2) / nn])
             nose_z = y[2] + self.body.s_cm * axis[2]
-            if nose_z >= 0.0 or T[i] < self.t_entry or -nose_z > self.environment_water_depth():
+            if nose_z >= 0.0 or T[i] < self.t_entry or -nose_z > self.environment_water_depth() + MUDLINE_ROUND_OFF:
                 continue
             rel = y[3:6] - cur
             rot = rotation_matrix(y[6:10])

@@ -14,6 +14,16 @@ body broadside. Added masses are strip sums (axial k1 ρ dV, transverse k2 ρ dV
 centroid) over the immersed part of each strip, so they follow partial immersion. F and M are
 gravity at the centre of mass, buoyancy of every immersed strip at its immersed centroid, and the
 media's strip forces. The rate of change of the added mass (slamming) is not included here.
+
+**Interfaces reached.** The sea surface and the mudline take part in the immersion only once
+the body has reached them (:attr:`BodyDynamics.interfaces_reached`, set by the engine at the
+``water_entry`` / ``seabed_impact`` events and whenever the body already lies below a plane).
+Within the integrator step that crosses an interface, the equations therefore stay those of the
+medium the step started in, continued smoothly; the event is located on that step's dense
+output and the step ends there, so the new medium starts exactly at the crossing instead of
+being met by a trial step as a jump of the right-hand side (the discontinuity handling of
+hybrid-system simulators; Park & Barton 1996, ACM TOMACS 6(2):137). Without it every crossing
+costs a cascade of rejected steps.
 """
 
 from __future__ import annotations
@@ -78,6 +88,8 @@ class BodyDynamics:
         self._all_sediment = ((zeros, zeros, ones), (centroid, centroid, centroid))
         self.eta_nose = float(self.eta_front[0])
         self.eta_tail = float(self.eta_back[-1])
+        #: [sea surface, mudline]: has the body reached the interface (see the module)?
+        self.interfaces_reached = [True, True]
         self.set_environment(water_depth, current)
         self._layout_extra_states()
         self._state_slice = [slice(13, 13)] * 3
@@ -148,8 +160,15 @@ class BodyDynamics:
         Returns ``((f_air, f_water, f_sed), (eta_air, eta_water, eta_sed))``; centroids are
         relative to the centre of mass along the axis, exact for a fully immersed strip.
         """
-        f_s, m_s = self._below(0.0, z_cm, axis_z)
-        f_m, m_m = self._below(self.seabed_z, z_cm, axis_z)
+        surface, mudline = self.interfaces_reached
+        if surface:
+            f_s, m_s = self._below(0.0, z_cm, axis_z)
+        else:
+            f_s, m_s = self._zeros, self._zeros
+        if mudline:
+            f_m, m_m = self._below(self.seabed_z, z_cm, axis_z)
+        else:
+            f_m, m_m = self._zeros, self._zeros
         if f_m is self._zeros:
             if f_s is self._zeros:
                 return self._all_air
@@ -173,6 +192,14 @@ class BodyDynamics:
             tbar = np.where(f > 1e-12, m / np.where(f > 1e-12, f, 1.0), 0.5)
             etas.append(self.eta_back + self.strip_length * tbar + self.centroid_shift)
         return fractions, tuple(etas)
+
+    def reach_interfaces_below(self, y) -> None:
+        """Mark as reached every interface that the body's lowest point lies at or below."""
+        q0, q1, q2, q3 = y[6:10]
+        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        low = float(self.lowest_z(y[2], axis_z))
+        self.interfaces_reached = [self.interfaces_reached[0] or low <= 0.0,
+                                   self.interfaces_reached[1] or low <= self.seabed_z]
 
     def lowest_z(self, z_cm, axis_z):
         """Height (m) of the body's lowest point."""

@@ -2,7 +2,9 @@
 run (:func:`simulate`) and the FMU use.
 
 Integration is adaptive Dormand–Prince 5(4) (the RK45 pair of Dormand & Prince 1980, with the
-coefficients and the 4th-order dense output SciPy uses) with error-per-step control. Events
+coefficients and the 4th-order dense output SciPy uses) with error-per-step control and a
+predictive step-size controller; the sea surface and the mudline enter the equations at their
+events (see :mod:`strike_fmu.dynamics`), so the steps that cross them are not rejected. Events
 (:mod:`strike_fmu.events`) are located on the dense output with Brent's method. The trajectory
 table is sampled on the output grid ``k · output.interval`` from the dense output, with every
 event added as a row. Constructing a :class:`Simulation` is cheap and integrates nothing.
@@ -25,6 +27,8 @@ from .frames import quat_from_pitch_heading
 from .immersion import fraction_below, highest_point
 
 MEDIUM_NAMES = ("air", "water", "sediment")
+#: Events at which the body reaches an interface: index in ``BodyDynamics.interfaces_reached``.
+INTERFACE_EVENTS = {"water_entry": 0, "seabed_impact": 1}
 
 # Dormand–Prince 5(4) tableau as used by scipy.integrate.RK45
 _C = RK45.C
@@ -39,6 +43,8 @@ SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 EVENT_TIME_RTOL = 1e-12
 #: Steps shorter than this multiple of the floating-point spacing of t mean the solver failed.
 MIN_STEP_ULPS = 10.0
+#: Floor (1) on the previous step's error in the predictive controller's error ratio.
+PREDICTIVE_ERROR_FLOOR = 1e-4
 
 
 class SimulationError(RuntimeError):
@@ -105,6 +111,8 @@ class Simulation:
         self.t = 0.0
         self.y = np.concatenate([initial_state(scenario.release), self.dynamics.initial_extra_state()])
         self._check_finite(self.t, self.y, "initial state")
+        self.dynamics.interfaces_reached = [False, False]
+        self.dynamics.reach_interfaces_below(self.y)
         self._ti, self._yi, self._dense_data = self.t, self.y, None
         self._f = self.dynamics.rhs(self.t, self.y)
         self._check_finite(self.t, self._f, "initial derivative")
@@ -115,6 +123,7 @@ class Simulation:
         self.stop_reason: str | None = None
         self.nsteps = 0
         self.nrejected = 0
+        self._last_accepted = None
         self.wall_time = 0.0
         self._samples_t: list[float] = []
         self._samples_y: list[np.ndarray] = []
@@ -127,13 +136,13 @@ class Simulation:
     # ------------------------------------------------------------------ solver internals
     def _initial_step(self) -> float:
         """Initial step size (s) by Hairer's algorithm (Hairer et al. 1993, §II.4)."""
-        y0, f0 = self.y, self._f
+        t, y0, f0 = self.t, self.y, self._f
         scale = self.atol + np.abs(y0) * self.rtol
         d0 = np.sqrt(np.mean((y0 / scale) ** 2))
         d1 = np.sqrt(np.mean((f0 / scale) ** 2))
         h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
         y1 = y0 + h0 * f0
-        f1 = self.dynamics.rhs(self.t + h0, y1)
+        f1 = self.dynamics.rhs(t + h0, y1)
         d2 = np.sqrt(np.mean(((f1 - f0) / scale) ** 2)) / h0
         h1 = max(1e-6, h0 * 1e-3) if d1 <= 1e-15 and d2 <= 1e-15 else (0.01 / max(d1, d2)) ** 0.2
         return min(100 * h0, h1, self.max_step)
@@ -258,12 +267,22 @@ class Simulation:
             factor = MAX_FACTOR if err == 0 else min(MAX_FACTOR, SAFETY * err ** -0.2)
             if rejected:
                 factor = min(factor, 1.0)  # no growth right after a rejection (Hairer et al.)
+            if self._last_accepted is not None and err > 0:
+                # Gustafsson's (1994) predictive controller (Hairer & Wanner, Solving ODEs II,
+                # §IV.8, as in RADAU5): extrapolate the trend of the last two steps and take the
+                # smaller proposal, so a steadily growing error (a body slowing to rest in the
+                # soil, a bubble collapsing) does not cost a rejection every other step
+                h_prev, err_prev = self._last_accepted
+                trend = (h / h_prev) * (max(err_prev, PREDICTIVE_ERROR_FLOOR) / err) ** 0.2
+                factor = min(factor, max(MIN_FACTOR, SAFETY * err ** -0.2 * trend))
+            self._last_accepted = (h, err)
             self._h = h * factor
             stop_time, stop_state = self._handle_events(t0, t1, dense, y_new, limit)
             if stop_time is not None:  # event, or an event beyond t_end: the step ends there
                 t1, y_new = stop_time, stop_state
                 f_new = self.dynamics.rhs(t1, y_new)
                 self._h = min(self._h, h)
+                self._last_accepted = None
             if self.record:
                 self._sample_grid(t0, t1, dense)
             self._ti, self._yi, self._f = t1, y_new, f_new
@@ -286,6 +305,7 @@ class Simulation:
         """Restart the integrator from the reported state (after inputs or media change)."""
         self._ti, self._yi = self.t, np.array(self.y, dtype=float)
         self._dense_data = None
+        self.dynamics.reach_interfaces_below(self._yi)
 
     def _handle_events(self, t0, t1, dense, y_new, limit=math.inf):
         g_new = [ev.function(t1, y_new) for ev in self.events]
@@ -319,6 +339,8 @@ class Simulation:
                     if new_state is not None:  # the event changes the state (e.g. a new bubble)
                         ye = np.asarray(new_state, dtype=float)
                         changed = True
+            if ev.name in INTERFACE_EVENTS:
+                self.dynamics.interfaces_reached[INTERFACE_EVENTS[ev.name]] = True
             self.fired[ev.name] = (te, ye)
             if self.record:
                 self._event_rows.append((ev.name, te, ye))
@@ -363,6 +385,8 @@ class Simulation:
             "finished": self.finished, "stop_reason": self.stop_reason,
             "nsteps": self.nsteps, "nrejected": self.nrejected,
             "water_depth": self.dynamics.water_depth, "current": self.dynamics.current.copy(),
+            "interfaces_reached": list(self.dynamics.interfaces_reached),
+            "last_accepted": self._last_accepted,
             "media": [copy.copy(m) for m in self.dynamics.media],
             "samples": (list(self._samples_t), [y.copy() for y in self._samples_y],
                         list(self._event_rows), self._next_output_index),
@@ -379,6 +403,8 @@ class Simulation:
         self.finished, self.stop_reason = snap["finished"], snap["stop_reason"]
         self.nsteps, self.nrejected = snap["nsteps"], snap["nrejected"]
         self.dynamics.set_environment(snap["water_depth"], snap["current"])
+        self.dynamics.interfaces_reached = list(snap["interfaces_reached"])
+        self._last_accepted = snap["last_accepted"]
         for i, m in enumerate(snap["media"]):
             current = self.dynamics.media[i]
             if type(current) is type(m):
@@ -397,6 +423,7 @@ class Simulation:
         if wd != self.dynamics.water_depth or not np.array_equal(cur, self.dynamics.current):
             self._sync_integrator()
             self.dynamics.set_environment(wd, cur)
+            self.dynamics.reach_interfaces_below(self.y)
             self._f = self.dynamics.rhs(self.t, self.y)
             self._g = [ev.function(self.t, self.y) for ev in self.events]
 

@@ -465,6 +465,37 @@ def test_constant_resisting_force_stopping_distance(registry):
     assert result.summary["burial"]["nose_depth"] == pytest.approx(depth_at_rest, rel=1e-6)
 
 
+def test_the_step_that_reaches_the_mudline_is_not_rejected(registry):
+    """The mudline enters the equations at the ``seabed_impact`` event (strike_fmu.dynamics,
+    "Interfaces reached"): the step that crosses it still integrates the free fall in (vacuum)
+    water, the event is located on its dense output, and the resisting force (3 m g, a jump of
+    the right-hand side) starts there. So the fall to the mudline, smooth, has no rejected step
+    at the default tolerances (the run ends just after the impact, at ``max_time``), and the
+    impact speed is the free-fall speed √(V² + 2 g h) to round-off (the dense output of a free
+    fall is exact: a quadratic in time)."""
+    water_depth, gap, release_speed = 10.0, 0.5, 10.0
+    sc0 = make_scenario(registry, body={"preset": "mine-cylinder"})
+    body, g = sc0.body, sc0.environment.gravity
+    t_impact = (math.sqrt(release_speed**2 + 2 * g * gap) - release_speed) / g
+    sc = make_scenario(
+        registry, body={"preset": "mine-cylinder"},
+        release={"altitude": -water_depth + body.s_cm + gap, "speed": release_speed,
+                 "flight_path_deg": 90.0},
+        environment={"water_depth": water_depth},
+        sediment={"model": ConstantResistanceSediment.name,
+                  "resisting_force": 3.0 * body.mass * g},
+        solver={"max_time": t_impact * (1.0 + 1e-9)})
+    sim = Simulation(sc, registry=registry)
+    assert sim.dynamics.interfaces_reached == [True, False]  # released under water
+    sim.advance_to(sc.solver.max_time)
+    assert sim.stop_reason == "max_time" and "seabed_impact" in sim.fired
+    assert sim.nrejected == 0
+    assert sim.dynamics.interfaces_reached == [True, True]
+    _, state = sim.fired["seabed_impact"]
+    speed = float(np.linalg.norm(state[3:6]))
+    assert speed == pytest.approx(math.sqrt(release_speed**2 + 2 * g * gap), rel=1e-12)
+
+
 # --------------------------------------------------------------------------------------------
 # 6. and 7. symmetry and invariance with the built-in media
 # --------------------------------------------------------------------------------------------

@@ -220,6 +220,7 @@ def test_buoyancy_of_a_body_across_a_layer_boundary_uses_each_layers_density(reg
     assert 0 < np.count_nonzero(rho == 2000.0) < strips.n      # the body spans both layers
     g = sim.scenario.environment.gravity
     expected = g * (float(rho @ strips.volume) / body.mass - 1.0)
+    sim.dynamics.reach_interfaces_below(y)  # the state was set by hand, below both planes
     assert sim.dynamics.rhs(0.0, y)[5] == pytest.approx(expected, rel=1e-12)
 
 
