@@ -126,7 +126,7 @@ class StandardAtmosphere(Medium):
         height = -float(k.depth[len(k.depth) // 2])
         temperature, rho = _scalar_state(height, self.params["sea_level_temperature"],
                                          self.params["sea_level_pressure"])
-        mach = float(k.speed.max()) / math.sqrt(_GAMMA * _R * temperature)
+        mach = k.max_speed / math.sqrt(_GAMMA * _R * temperature)
         axial = float(axial_drag_mach_factor(mach))
         fins = float(fin_lift_slope_mach_factor(self.body.fin_aspect_ratio, mach)) \
             if self.loads.has_fins else 1.0

@@ -363,6 +363,8 @@ def garabedian_dimensions(sigma, cx, nose_diameter):
     s = _sigma_for_asymptotics(sigma)
     cx = _positive("cx", cx, "(1)")
     d = _positive("nose_diameter", nose_diameter, "m")
+    if isinstance(s, float) and isinstance(cx, float) and isinstance(d, float):
+        return 0.5 * d * math.sqrt(cx / s), d * math.sqrt(cx * math.log(1.0 / s)) / s
     return 0.5 * d * np.sqrt(cx / s), d * np.sqrt(cx * np.log(1.0 / s)) / s
 
 
@@ -387,10 +389,12 @@ def _profile(x, r_nose, r_max, half_length, exponent):
     """``r² = r_max² − (r_max² − r_n²) |1 − x/x_m|^exponent`` for x >= 0, clipped at r = 0."""
     x = np.asarray(x, dtype=float)
     u = np.abs(1.0 - x / half_length)
-    r2 = r_max**2 - (r_max**2 - r_nose**2) * u**exponent
-    r = np.sqrt(np.maximum(r2, 0.0))
-    # the cavity closes at its length 2 x_m (also when r_max < r_n, where the formula would grow)
-    return np.where((x >= 0.0) & (x <= 2.0 * half_length), r, 0.0)
+    u_power = u * u if exponent == 2.0 else u**exponent
+    r2 = r_max**2 - (r_max**2 - r_nose**2) * u_power
+    # 0 ahead of the cavitator (x < 0) and beyond closure at the length 2 x_m (also when
+    # r_max < r_n, where the formula would grow): u = |1 − x/x_m| <= 1 is 0 <= x <= 2 x_m
+    r2 = np.where(u <= 1.0, r2, 0.0)
+    return np.sqrt(np.maximum(r2, 0.0))
 
 
 def cavity_radius_garabedian(x, sigma, cx, nose_diameter, length=None):
@@ -470,6 +474,24 @@ def cavity_radius_dare(x, nose_diameter, k=_C.value("dare_k")):
     return np.where(x >= 0.0, r, 0.0)
 
 
+def cavity_radius_from_dimensions(model, x, nose_diameter, r_max, length):
+    """Cavity radius (m) at ``x`` (m) behind the cavitator of a closing cavity ``model`` whose
+    maximum radius ``r_max`` (m) and length ``length`` (m) are known
+    (:func:`cavity_dimensions`): the profile of :func:`cavity_radius` without recomputing them.
+
+    ``model``: ``garabedian`` or ``eq14`` (ellipsoid) or ``logvinovich`` (exponent 2/η,
+    η = ``logvinovich_eta``); ``nose_diameter`` D_n (m).
+    """
+    if model in ("garabedian", "eq14"):
+        exponent = 2.0
+    elif model == "logvinovich":
+        exponent = 2.0 / _C.value("logvinovich_eta")
+    else:
+        raise ValueError(f"model = {model!r} is not allowed: must be one of garabedian, "
+                         f"logvinovich, eq14 (the dare profile has no closure)")
+    return _profile(x, 0.5 * nose_diameter, r_max, 0.5 * length, exponent)
+
+
 def cavity_radius(model, x, sigma, cx, nose_diameter):
     """Cavity radius (m) at distance ``x`` (m) behind the cavitator for a named ``model``.
 
@@ -495,7 +517,10 @@ def cavity_radius(model, x, sigma, cx, nose_diameter):
 # ----------------------------------------------------------------------------------------
 def smoothstep(u):
     """C¹ cubic step (1): 0 for u <= 0, ``3u² − 2u³`` on [0, 1], 1 for u >= 1."""
-    u = np.clip(np.asarray(u, dtype=float), 0.0, 1.0)
+    if isinstance(u, float):
+        u = min(max(u, 0.0), 1.0)
+    else:
+        u = np.minimum(np.maximum(np.asarray(u, dtype=float), 0.0), 1.0)
     return u * u * (3.0 - 2.0 * u)
 
 
@@ -520,12 +545,28 @@ def wetted_fraction(body_radius, cavity_radius, offset=0.0, transition=None):
         Blend width (m) > 0; default ``wetted_transition_fraction`` × ``body_radius`` (a strip
         of zero radius then switches from 0 to 1 where its point reaches the wall).
     """
-    rb = np.asarray(body_radius, dtype=float)
-    if transition is None:
-        w = _C.value("wetted_transition_fraction") * rb
-    else:
-        w = _positive("transition", transition, "m")
-    gap = rb + np.abs(np.asarray(offset, dtype=float)) - np.asarray(cavity_radius, dtype=float)
+    return wetted_weight(wall_immersion(body_radius, cavity_radius, offset), body_radius,
+                         transition)
+
+
+def wall_immersion(body_radius, cavity_radius, offset=0.0):
+    """Immersion (m) of a strip into the cavity wall, ``body_radius + |offset| − cavity_radius``.
+
+    Negative while the strip is clear of the wall. Parameters as :func:`wetted_fraction`.
+    """
+    return (np.asarray(body_radius, dtype=float) + np.abs(np.asarray(offset, dtype=float))
+            - np.asarray(cavity_radius, dtype=float))
+
+
+def wetted_weight(immersion, body_radius, transition=None):
+    """:func:`wetted_fraction` from the wall immersion ``immersion`` (m, :func:`wall_immersion`).
+
+    Parameters ``body_radius`` (m) and ``transition`` (m) as :func:`wetted_fraction`.
+    """
+    gap = immersion
+    if transition is not None:
+        return smoothstep(gap / _positive("transition", transition, "m"))
+    w = _C.value("wetted_transition_fraction") * np.asarray(body_radius, dtype=float)
     blend = w > 0.0
     u = np.where(blend, gap / np.where(blend, w, 1.0), np.where(gap >= 0.0, 1.0, 0.0))
     return smoothstep(u)
@@ -560,12 +601,14 @@ def planing_force(immersion, body_radius, cavity_radius, incidence, speed, rho):
     h = np.maximum(np.asarray(immersion, dtype=float), 0.0) / R
     r_gap = np.maximum(np.asarray(cavity_radius, dtype=float) - R, 0.0) / R
     total = h + r_gap
-    with np.errstate(invalid="ignore", divide="ignore"):
-        gap_factor = np.where(total > 0.0, 1.0 - (r_gap / np.where(total > 0, total, 1.0)) ** 2,
-                              0.0)
-    alpha = np.maximum(np.asarray(incidence, dtype=float), 0.0)
-    return (math.pi * rho * np.asarray(speed, dtype=float) ** 2 * R**2 * gap_factor
-            * (1.0 + h) / (1.0 + 2.0 * h) * alpha)
+    immersed = total > 0.0
+    ratio = r_gap / np.where(immersed, total, 1.0)
+    gap_factor = np.where(immersed, 1.0 - ratio * ratio, 0.0)
+    alpha = max(float(incidence), 0.0) if isinstance(incidence, float) else \
+        np.maximum(np.asarray(incidence, dtype=float), 0.0)
+    speed = np.asarray(speed, dtype=float)
+    return (math.pi * rho * alpha) * (speed * speed * R * R * gap_factor) \
+        * (1.0 + h) / (1.0 + 2.0 * h)
 
 
 # ----------------------------------------------------------------------------------------

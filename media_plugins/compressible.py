@@ -113,6 +113,13 @@ def fin_lift_slope_mach(aspect_ratio, mach):
     a = float(aspect_ratio)
     m = _mach(mach)
     slender = 0.5 * math.pi * a
+    if isinstance(m, float):  # the same formulas in scalar math for the hot loop
+        if m <= 1.0:
+            return 2.0 * math.pi * a / (2.0 + math.sqrt(a * a * (1.0 - m * m) + 4.0))
+        beta = math.sqrt(m * m - 1.0)
+        if a * beta < 1.0:
+            return slender
+        return min(4.0 / beta * (1.0 - 1.0 / (2.0 * a * beta)), slender)
     beta_sub = np.sqrt(np.maximum(1.0 - m * m, 0.0))
     subsonic = 2.0 * math.pi * a / (2.0 + np.sqrt(a * a * beta_sub**2 + 4.0))
     beta_sup = np.sqrt(np.maximum(m * m - 1.0, 1e-300))

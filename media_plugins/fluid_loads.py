@@ -93,7 +93,9 @@ def crossflow_drag_coefficient(reynolds):
     Piecewise-linear in log10(Re) through the table ``crossflow_cd`` (Roshko 1961; Hoerner 1965):
     subcritical ≈ 1.2, drag crisis to ≈ 0.3, supercritical recovery to 0.7 above Re ≈ 3.5e6.
     """
-    return np.interp(np.log10(np.asarray(reynolds) + 1.0), _LOG_RE, _CD_RE)
+    if not isinstance(reynolds, np.ndarray):
+        reynolds = np.asarray(reynolds, dtype=float)
+    return np.interp(np.log10(reynolds + 1.0), _LOG_RE, _CD_RE)
 
 
 def crossflow_efficiency(fineness: float) -> float:
@@ -268,13 +270,13 @@ class FluidLoadModel:
         sn = k.speed_normal
         half_rho_f = 0.5 * rho * f
         # cross-flow drag (Re-dependent), opposing the strip's cross-flow velocity
-        cdn = crossflow_drag_coefficient(rho * sn * self.diameter / mu)
-        normal_coeff = half_rho_f * cdn * self.crossflow_area * sn
+        cdn = crossflow_drag_coefficient(sn * (rho / mu * self.diameter))
+        normal_coeff = half_rho_f * (cdn * self.crossflow_area * sn)
         # axial pressure drag, skin friction and base separation, by direction of motion
         nose_first = ua >= 0.0
         cda = self.cda_nose_first if nose_first else self.cda_tail_first
         base = self.base_area_nose_first if nose_first else self.base_area_tail_first
-        speed_body = float(k.speed.max())
+        speed_body = k.max_speed
         rho_ref = rho if isinstance(rho, float) else float(np.max(rho))
         cf = skin_friction_coefficient(rho_ref * speed_body * self.length / mu)
         axial = (-abs_ua * ua * axial_factor) * half_rho_f * (cda + cf * self.side_area)
@@ -285,6 +287,6 @@ class FluidLoadModel:
             normal_coeff += half_rho_f * (self.fin_normal_area * (abs_ua * fin_factor)
                                           + self.fin_pair_area * self.fin_plate_cd * sn)
             roll -= float(half_rho_f @ self.fin_roll_area_arm2) * self.fin_lift_slope * abs_ua * p
-        forces = k.u_normal * (-normal_coeff)[:, None]
+        forces = k.u_normal * -normal_coeff[:, None]
         forces[:, 0] = axial
         return forces, roll

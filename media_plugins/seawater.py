@@ -214,7 +214,14 @@ class Seawater(Medium):
         self.x_behind = s.s_mid - self.cavitator_s          # m behind the cavitator
         self.behind = self.x_behind > 0.0
         self.first_behind = int(np.argmax(self.behind)) if self.behind.any() else s.n - 1
+        # distances behind the cavitator for the cavity profile (-1 m ahead of it: no cavity
+        # there) and for the cavity-axis offset (0 ahead of it)
+        self._x_profile = np.where(self.behind, self.x_behind, -1.0)
+        self._x_offset = np.where(self.behind, self.x_behind, 0.0)
         self.radius = np.asarray(s.radius, dtype=float)
+        # a strip's share of one planing contact zone: its length per body diameter
+        self._contact_extent = np.divide(s.length, 2.0 * self.radius,
+                                         out=np.zeros(s.n), where=self.radius > 0.0)
         self._wet_transition = (cavity_law.CAVITY_COEFFICIENTS.value("wetted_transition_fraction")
                                 * self.radius)
         self._eta_ends = np.concatenate([s.eta_front[:1], s.eta_back])
@@ -413,13 +420,14 @@ class Seawater(Medium):
         sigma = max(sigma, self.sigma_floor)
         cx = self.cx0 * (1.0 + sigma)
         d_n = 2.0 * self.nose_radius
-        rc = cavity_law.cavity_radius(self.params["cavity_model"], np.maximum(self.x_behind, 0.0),
-                                      sigma, cx, d_n)
-        rc = np.where(self.behind, rc, 0.0)
-        if self.params["cavity_model"] == "dare":
+        model = self.params["cavity_model"]
+        if model == "dare":
+            rc = cavity_law.cavity_radius_dare(self._x_profile, d_n)
             r_max, length = float(np.max(rc)), math.inf
         else:
-            r_max, length = cavity_law.cavity_dimensions(sigma, cx, d_n, self.params["cavity_model"])
+            r_max, length = cavity_law.cavity_dimensions(sigma, cx, d_n, model)
+            rc = cavity_law.cavity_radius_from_dimensions(model, self._x_profile, d_n, r_max,
+                                                          length)
         if r_max <= self.nose_radius:
             return (sigma, None, 0.0, float(r_max), float(length))  # the cavity has closed
         return sigma, rc, lateral_speed / axial_speed, float(r_max), float(length)
@@ -430,14 +438,15 @@ class Seawater(Medium):
         return float(getattr(self, "water_depth", self.environment.water_depth))
 
     def wetted_weights(self, rc, offset_slope, sigma, r_max=math.inf):
-        """Wetted weight (1) of every strip for cavity radii ``rc`` and the cavity-axis offset.
+        """Wetted weight (1) of every strip for cavity radii ``rc`` and the cavity-axis offset,
+        the cavitator's share ``cav`` (1) of the cavity drag and each strip's immersion into
+        the cavity wall (m, :func:`media_plugins.cavity.wall_immersion`).
 
         Blended smoothly to 1 (fully wetted) as σ goes from ``cavity_fade_sigma`` to 1, so the
         regime change at σ = 1 is continuous.
         """
-        offset = self.x_behind * offset_slope
-        w = cavity_law.wetted_fraction(self.radius, rc, np.where(self.behind, offset, 0.0),
-                                       self._wet_transition)
+        gap = cavity_law.wall_immersion(self.radius, rc, self._x_offset * offset_slope)
+        w = cavity_law.wetted_weight(gap, self.radius, self._wet_transition)
         fade = 0.0
         if sigma > self.sigma_fade:
             fade = float(cavity_law.smoothstep((sigma - self.sigma_fade) / (1.0 - self.sigma_fade)))
@@ -447,7 +456,7 @@ class Seawater(Medium):
         if fade > 0.0:
             w = w + (1.0 - w) * fade
         cav = 1.0 - float(w[self.first_behind])
-        return np.where(self.behind, w, 1.0 - cav), cav, offset
+        return np.where(self.behind, w, 1.0 - cav), cav, gap
 
     def _cavity_volume(self, t, y) -> float:
         """Volume (m³) of the cavity around the body (cavitator to tail) minus the body's."""
@@ -472,7 +481,7 @@ class Seawater(Medium):
             fraction = f
             self._density_now = self._rho_strips
         else:
-            weights, cav, offset = self.wetted_weights(rc, slope, sigma, r_max)
+            weights, cav, wall_gap = self.wetted_weights(rc, slope, sigma, r_max)
             fraction = f * weights
             self._density_now = self.rho * weights
         forces, roll = self.loads.forces(k, self.rho, self.mu, fraction=fraction)
@@ -480,23 +489,21 @@ class Seawater(Medium):
             if cav > 0.0:  # cavitator drag replaces the nose's wetted drag as the cavity forms
                 forces[0, 0] -= cav * f[0] * 0.5 * self.rho * self.cavitator_area \
                     * self.cx0 * (1.0 + sigma) * ua * abs(ua)
-            self._add_planing(forces, k, rc, offset, weights, f)
+            self._add_planing(forces, k, rc, wall_gap, weights, f)
         self._m_entry = 0.0
         if self.wetting_depth and self.t_entry <= k.t < self.t_wetted and ua > 0.0:
             # until the nose_wetted event (not until the penetration reaches the wetting depth)
-            # the slamming force stays on, at its last value beyond the wetting depth within the
-            # integrator step that crosses it: the event ends that step, no jump in between
+            # the slamming force stays on, at its last value before full wetting (the left
+            # limit) within the integrator step that crosses it: the event ends that step, so
+            # the force's drop falls between steps, not inside one
             depth_tip = k.nose_depth
-            h = min(max(depth_tip, 0.0) / max(-k.axis_z, self.sine_floor), self.wetting_depth)
-            theory = self.params["entry_theory"]
-            nose_len = self.nose_length or None
-            c = water_entry.wetted_radius(h, self.nose_shape, self.nose_radius, nose_len,
-                                          theory, entry_speed=self.entry_speed)
-            self._m_entry = float(water_entry.entry_added_mass(c, self.rho))
-            slope_m = float(water_entry.entry_added_mass_slope(
-                h, self.nose_shape, self.nose_radius, nose_len, self.rho, theory,
-                entry_speed=self.entry_speed))
-            forces[0, 0] -= slope_m * ua * ua
+            h = min(max(depth_tip, 0.0) / max(-k.axis_z, self.sine_floor),
+                    math.nextafter(self.wetting_depth, 0.0))
+            m_entry, slope_m = water_entry.entry_added_mass_and_slope(
+                h, self.nose_shape, self.nose_radius, self.nose_length or None, self.rho,
+                self.params["entry_theory"], entry_speed=self.entry_speed)
+            self._m_entry = float(m_entry)
+            forces[0, 0] -= float(slope_m) * ua * ua
         if self.state_names and bubble_r > 0.0 and self.phase(k.t) == "sealed":
             rdot = float(k.state[1])
             # eq. 17 with V_w − V = −(velocity relative to the water), at the base
@@ -504,25 +511,25 @@ class Seawater(Medium):
             forces[-1] -= scale * k.velocity[-1]
         return forces, roll
 
-    def _add_planing(self, forces, k, rc, offset, weights, f):
+    def _add_planing(self, forces, k, rc, gap, weights, f):
         """Logvinovich planing force where the body touches the cavity wall.
 
         Evaluated at every touching strip and weighted by the strip's length per body diameter
         (the extent of one contact zone), which keeps the force continuous as the contact moves
         along the body; faded out as the strip becomes fully wetted.
         """
-        gap = self.radius + np.abs(offset) - rc
-        touching = self.behind & (gap > 0.0) & (f > 0.0)
         sn = float(k.speed_normal[0])
-        if not touching.any() or sn <= 0.0:
+        if sn <= 0.0:
             return
-        idx = np.nonzero(touching)[0]
+        idx = np.flatnonzero(self.behind & (gap > 0.0) & (f > 0.0))  # strips touching the wall
+        if not idx.size:
+            return
         incidence = math.atan2(sn, abs(k.axial_velocity))
         force = cavity_law.planing_force(gap[idx], self.radius[idx], rc[idx], incidence,
                                          k.speed[idx], self.rho)
-        force = force * (1.0 - weights[idx]) * f[idx] * self.strips.length[idx] / (2.0 * self.radius[idx])
+        force = force * (1.0 - weights[idx]) * f[idx] * self._contact_extent[idx]
         # the strip is displaced opposite to the cavitator's lateral velocity; pushed back
-        forces[idx] += force[:, None] * (k.u_normal[0] / sn)[None, :]
+        forces[idx] += np.multiply.outer(force, k.u_normal[0] / sn)
 
     def max_step_now(self, t: float) -> float:
         """Largest integrator step (s) now: small while the nose is being wetted, else inf."""

@@ -233,6 +233,7 @@ class BearingFactorSediment(Medium):
         self.adhesion = p["adhesion_factor"] / p["sensitivity"]
         self.half_cd = 0.5 * p["inertial_drag_coefficient"]
         self.true_law = p["strain_rate_law"] == TRUE_HYPERBOLIC
+        self._deep_bearing_factors = np.array([[p["nc_lateral_deep"]], [p["nc_end_deep"]]])
 
     def density(self, depth):
         """Bulk density (kg/m³) of the layer at each ``depth`` (m below the mudline)."""
@@ -247,7 +248,8 @@ class BearingFactorSediment(Medium):
         return layered_strength(depth, self.tops, self.layer_su0, self.layer_gradient)
 
     def bearing_factor(self, depth, deep_value):
-        """Bearing factor (1) at embedment ``depth`` (m): N_s (1 + f d/D), ≤ ``deep_value``."""
+        """Bearing factor (1) at embedment ``depth`` (m): N_s (1 + f d/D), ≤ ``deep_value``
+        (a float, or an array broadcasting against ``depth``)."""
         p = self.params
         return bearing_factor(depth, self.diameter, p["nc_surface"], p["depth_factor"], deep_value)
 
@@ -282,10 +284,10 @@ class BearingFactorSediment(Medium):
         inv_speed = 1.0 / np.sqrt(k.speed * k.speed + roll_speed * roll_speed + reg * reg)
         strength = f * fsr * su * inv_speed
         drag = f * self.half_cd * rho
-        nc_lat = self.bearing_factor(k.depth, p["nc_lateral_deep"])
+        # lateral and end bearing factors in one evaluation (they differ only in the cap)
+        nc_lat, nc_end = self.bearing_factor(k.depth, self._deep_bearing_factors)
         lateral = self.lateral_area * (strength * nc_lat + drag * sn)
         face = np.where(ua >= 0.0, self.area_fwd, self.area_aft)
-        nc_end = self.bearing_factor(k.depth, p["nc_end_deep"])
         axial = -(strength * (face * nc_end + self.side_area * self.adhesion)
                   + drag * face * np.abs(ua)) * ua
         forces = -lateral[:, None] * k.u_normal

@@ -348,6 +348,18 @@ def entry_added_mass(c, rho):
     return _ADDED_MASS_K * np.asarray(rho) * np.asarray(c, dtype=float) ** 3
 
 
+def entry_added_mass_and_slope(penetration, nose_shape, nose_radius, nose_length, rho,
+                               theory="wagner", entry_speed=None):
+    """:func:`entry_added_mass` (kg) at the wetted radius and :func:`entry_added_mass_slope`
+    (kg/m) at ``penetration`` (m), from one evaluation of the wetted radius.
+
+    Parameters as :func:`entry_added_mass_slope`.
+    """
+    c, _, area_rate = _radius_slope_area_rate(penetration, nose_shape, nose_radius, nose_length,
+                                              theory, entry_speed)
+    return entry_added_mass(c, rho), 3.0 * _ADDED_MASS_K * np.asarray(rho) * area_rate
+
+
 def entry_added_mass_slope(penetration, nose_shape, nose_radius, nose_length, rho,
                            theory="wagner", entry_speed=None):
     """dm_a/dh (kg/m): derivative of :func:`entry_added_mass` with respect to penetration.

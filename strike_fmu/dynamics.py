@@ -33,7 +33,7 @@ import math
 import numpy as np
 
 from .frames import QUATERNION_NORM_GAIN
-from .immersion import fraction_below, lowest_point
+from .immersion import lowest_point, strip_fractions_below
 from .media import StripKinematics
 
 AIR, WATER, SEDIMENT = 0, 1, 2
@@ -81,6 +81,10 @@ class BodyDynamics:
         self.centroid_shift = self.eta_centroid - 0.5 * (self.eta_front + self.eta_back)
         self._zeros = np.zeros(s.n)
         self._ones = np.ones(s.n)
+        # strip weights (1, eta, eta² + l²/12) of whole strips (centroids), for the strip sums
+        self._full_weights = np.stack((self._ones, self.eta_centroid,
+                                       self.eta_centroid**2 + self.inertia_local))
+        self._partial_weights = self._full_weights.copy()
         self._halves = np.full(s.n, 0.5)
         zeros, ones, centroid = self._zeros, self._ones, self.eta_centroid
         self._all_air = ((ones, zeros, zeros), (centroid, centroid, centroid))
@@ -127,6 +131,7 @@ class BodyDynamics:
         self.water_depth = float(water_depth)
         self.seabed_z = -self.water_depth
         self.current = np.asarray(current, dtype=float).reshape(3)
+        self._current = tuple(self.current.tolist())  # floats for the scalar math of rhs
         for medium in self.media:  # media may read the mudline's current depth (m)
             if medium is not None:
                 medium.water_depth = self.water_depth
@@ -152,7 +157,8 @@ class BodyDynamics:
             return self._zeros, self._zeros
         if z_high <= plane:
             return self._ones, self._halves
-        return fraction_below(plane, z_cm, axis_z, self.eta_front, self.eta_back, self.radius_eq)
+        return strip_fractions_below(plane, z_cm, axis_z, self.eta_front, self.eta_back,
+                                     self.radius_eq)
 
     def immersion(self, z_cm, axis_z):
         """Fractions (1) and centroid positions (m) of the strips in each medium.
@@ -208,7 +214,7 @@ class BodyDynamics:
     def rhs(self, t, y):
         """Time derivative of the 13-element state (see docs/architecture.md)."""
         self.nfev += 1
-        x, yy, z, u, v, w, q0, q1, q2, q3, p, q, r = y[:13]
+        x, yy, z, u, v, w, q0, q1, q2, q3, p, q, r = y[:13].tolist()  # Python floats: faster scalar math
         # rotation matrix body → E (normalised quaternion)
         n = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
         s2 = 2.0 / n
@@ -238,7 +244,7 @@ class BodyDynamics:
             top = 0.0 if index != SEDIMENT else self.seabed_z
             depth = (top - z) - eta * axis_z
             if index == WATER:
-                cu, cv, cw = self.current
+                cu, cv, cw = self._current
                 du, dv, dw = u - cu, v - cv, w - cw
             else:
                 du, dv, dw = u, v, w
@@ -247,43 +253,49 @@ class BodyDynamics:
             vb = r01 * du + r11 * dv + r21 * dw
             wb = r02 * du + r12 * dv + r22 * dw
             # strip velocity: U + ω × (eta e_x) = (ub, vb + r eta, wb - q eta)
-            vel = np.empty((eta.size, 3))
-            vel[:, 0] = ub
-            vel[:, 1] = vb + r * eta
-            vel[:, 2] = wb - q * eta
-            un = vel.copy()
-            un[:, 0] = 0.0
-            sn2 = np.einsum("ij,ij->i", un, un)
+            un = np.multiply.outer(eta, (0.0, r, -q))
+            un += (0.0, vb, wb)
+            vel = un + (ub, 0.0, 0.0)
+            # |u_⊥|² = (vb + r eta)² + (wb − q eta)², a quadratic in eta
+            sn2 = (2.0 * (vb * r - wb * q) + (r * r + q * q) * eta) * eta
+            sn2 += vb * vb + wb * wb
             sn = np.sqrt(sn2)
             speed = np.sqrt(sn2 + ub * ub)
-            kin = StripKinematics(t, f, depth, vel, np.full(eta.size, ub), un, sn, speed, omega,
+            kin = StripKinematics(t, f, depth, vel, self._ones * ub, un, sn, speed, omega,
                                   axis_z, ub, (top - z) - self.eta_nose * axis_z,
                                   y[self._state_slice[index]])
             forces, roll = medium.strip_forces(kin)
+            # strip sums with weights (1, eta, eta² + l²/12) in one product each
+            if eta is self.eta_centroid:
+                weights = self._full_weights
+            else:
+                weights = self._partial_weights  # rows 1 and 2 rewritten for these centroids
+                weights[1] = eta
+                np.multiply(eta, eta, out=weights[2])
+                weights[2] += self.inertia_local
             # totals and moments of the media forces: eta e_x × F = (0, -eta Fz, eta Fy)
-            total = forces.sum(axis=0)
-            moment = eta @ forces
+            (tx, ty, tz), (_, mfy, mfz) = (weights[:2] @ forces).tolist()
             # buoyancy ρ g dV f upward (E-frame) = (r20, r21, r22) ρ g dV f in body axes
             dm = medium.density(depth) * self.volume * f
-            b_sum = g * float(dm.sum())
-            b_mom = g * float(eta @ dm)
-            fx += total[0] + b_sum * r20
-            fy += total[1] + b_sum * r21
-            fz += total[2] + b_sum * r22
-            my -= moment[2] + b_mom * r22
-            mz += moment[1] + b_mom * r21
+            dm_sum, dm_mom, dm_inertia = (weights @ dm).tolist()
+            b_sum = g * dm_sum
+            b_mom = g * dm_mom
+            fx += tx + b_sum * r20
+            fy += ty + b_sum * r21
+            fz += tz + b_sum * r22
+            my -= mfz + b_mom * r22
+            mz += mfy + b_mom * r21
             mx += roll
             # added mass of this medium
             ca_axial, ca_cross = medium.added_mass_coefficients
             extra_axial = getattr(medium, "extra_axial_added_mass", None)
             if ca_axial or ca_cross or extra_axial is not None:
-                dm_sum = b_sum / g
                 k11 = ca_axial * dm_sum
                 if extra_axial is not None:
                     k11 += extra_axial(kin)
                 k22 = ca_cross * dm_sum
-                k26 = ca_cross * b_mom / g
-                k55 = ca_cross * float(dm @ (eta * eta + self.inertia_local))
+                k26 = ca_cross * dm_mom
+                k55 = ca_cross * dm_inertia
                 # fluid impulse P = (k11 ub, k22 vb + k26 r, k22 wb - k26 q), H = (0, -k26 wb + k55 q, k26 vb + k55 r)
                 px, py, pz = k11 * ub, k22 * vb + k26 * r, k22 * wb - k26 * q
                 hx, hy, hz = 0.0, -k26 * wb + k55 * q, k26 * vb + k55 * r

@@ -19,6 +19,8 @@ All functions broadcast over arrays (poses × strips).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 #: Smallest vertical half-extent (m) of a strip cross-section used in the division; only
@@ -96,11 +98,18 @@ def fraction_below(z_plane, z_cm, axis_z, eta_front, eta_back, radius):
     base = np.asarray(z_plane, dtype=float) - np.asarray(z_cm, dtype=float)
     x_back = (base - eta_back * axis_z) / half_height
     x_front = (base - eta_front * axis_z) / half_height
+    return _closed_form(x_back, x_front)
+
+
+def _closed_form(x_back, x_front):
+    """(fraction, moment) of strips whose ends are at normalised heights ``x_back``, ``x_front``."""
     spread = x_front - x_back
     small = np.abs(spread) < SMALL_SPREAD
     safe = np.where(small, 1.0, spread)
-    g_back, k_back = _G_K(x_back)
-    g_front, k_front = _G_K(x_front)
+    # both ends in one evaluation (half the array operations of two)
+    g_ends, k_ends = _G_K(np.stack((x_back, x_front)))
+    g_back, g_front = g_ends
+    k_back, k_front = k_ends
     dg = g_front - g_back
     frac_full = dg / safe
     moment_full = (k_front - k_back - x_back * dg) / (safe * safe)
@@ -112,6 +121,70 @@ def fraction_below(z_plane, z_cm, axis_z, eta_front, eta_back, radius):
         fraction, moment = frac_full, moment_full
     fraction = np.minimum(np.maximum(fraction, 0.0), 1.0)
     moment = np.minimum(np.maximum(moment, 0.0), fraction)
+    return fraction, moment
+
+
+def _G_K_scalar(x: float) -> tuple[float, float]:
+    """:func:`_G_K` for one float (the same formulas in scalar math)."""
+    xc = min(max(x, -1.0), 1.0)
+    root = math.sqrt(1.0 - xc * xc)
+    asin = math.asin(xc)
+    x2 = xc * xc
+    xroot = xc * root
+    g = (root * (2.0 + x2) / 3.0 + xc * asin) / math.pi + 0.5 * xc
+    k = ((xroot * (2.0 * x2 - 1.0) + asin) * 0.125 + ((2.0 * x2 - 1.0) * asin + xroot) * 0.25) / math.pi
+    k = k + 0.25 * x2
+    over = max(x - 1.0, 0.0)
+    return g + over, k + over * (0.5 * (x + 1.0))
+
+
+def _closed_form_scalar(x_back: float, x_front: float) -> tuple[float, float]:
+    """:func:`_closed_form` for one strip (the same formulas in scalar math)."""
+    spread = x_front - x_back
+    if abs(spread) < SMALL_SPREAD:
+        xm = min(max(0.5 * (x_front + x_back), -1.0), 1.0)
+        f_mid = 0.5 + (xm * math.sqrt(1.0 - xm * xm) + math.asin(xm)) / math.pi
+        fraction, moment = f_mid, 0.5 * f_mid
+    else:
+        g_back, k_back = _G_K_scalar(x_back)
+        g_front, k_front = _G_K_scalar(x_front)
+        dg = g_front - g_back
+        fraction = dg / spread
+        moment = (k_front - k_back - x_back * dg) / (spread * spread)
+    fraction = min(max(fraction, 0.0), 1.0)
+    return fraction, min(max(moment, 0.0), fraction)
+
+
+#: Above this many strips crossing the plane, :func:`strip_fractions_below` evaluates them as
+#: arrays rather than one by one (a numerical cost choice: a few scalar evaluations are cheaper
+#: than the ~70 array operations of the closed form; many are not).
+SCALAR_CROSSING_STRIPS = 6
+
+
+def strip_fractions_below(z_plane: float, z_cm: float, axis_z: float, eta_front, eta_back,
+                          radius):
+    """:func:`fraction_below` for one pose (floats ``z_plane``, ``z_cm`` in m, ``axis_z`` 1).
+
+    The same closed forms, evaluated only for the strips that cross the plane; the others are
+    wholly above (fraction 0) or below (fraction 1, centroid at mid-strip). This is the
+    engine's per-evaluation path; the results equal :func:`fraction_below`'s to round-off.
+    """
+    horizontal = math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
+    half_height = np.maximum(radius * horizontal, MIN_HALF_HEIGHT)
+    base = z_plane - z_cm
+    x_back = (base - eta_back * axis_z) / half_height
+    x_front = (base - eta_front * axis_z) / half_height
+    low = np.minimum(x_back, x_front)
+    high = np.maximum(x_back, x_front)
+    fraction = np.where(low >= 1.0, 1.0, 0.0)
+    moment = 0.5 * fraction
+    crossing = np.flatnonzero((high > -1.0) & (low < 1.0))
+    if crossing.size > SCALAR_CROSSING_STRIPS:
+        fraction[crossing], moment[crossing] = _closed_form(x_back[crossing], x_front[crossing])
+    else:
+        xb, xf = x_back.tolist(), x_front.tolist()
+        for i in crossing.tolist():
+            fraction[i], moment[i] = _closed_form_scalar(xb[i], xf[i])
     return fraction, moment
 
 
@@ -127,6 +200,9 @@ def lowest_point(z_cm, axis_z, eta_ends, radius_ends):
     radius_ends : ndarray
         Hull radius (m) at those stations.
     """
+    if isinstance(axis_z, float) and isinstance(z_cm, float):  # one pose (the hot loop)
+        horizontal = math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
+        return z_cm + float(np.min(eta_ends * axis_z - radius_ends * horizontal))
     axis_z = np.asarray(axis_z, dtype=float)
     horizontal = np.sqrt(np.maximum(1.0 - axis_z * axis_z, 0.0))
     z = np.asarray(z_cm)[..., None] + eta_ends * axis_z[..., None] - radius_ends * horizontal[..., None]

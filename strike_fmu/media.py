@@ -159,7 +159,7 @@ class Parameter:
         return None
 
 
-@dataclass
+@dataclass(slots=True)
 class StripKinematics:
     """What the engine tells a medium about the strips, once per right-hand-side call.
 
@@ -211,6 +211,12 @@ class StripKinematics:
     axial_velocity: float = 0.0
     nose_depth: float = 0.0
     state: np.ndarray = None
+
+    @property
+    def max_speed(self) -> float:
+        """Largest strip speed (m/s): that of the first or the last strip, since for a rigid
+        body |velocity|² is a convex quadratic in the axial position (no search needed)."""
+        return max(float(self.speed[0]), float(self.speed[-1]))
 
 
 class Medium:

@@ -302,6 +302,10 @@ def test_added_mass_slope_is_the_derivative_of_the_added_mass(shape, length, the
     np.testing.assert_allclose(analytic, numeric, rtol=1e-6)
     assert float(water_entry.entry_added_mass_slope(1.5 * h_full, shape, R, length, RHO_SEA,
                                                     theory)) == 0.0
+    # the engine's one-call form gives both, identically
+    mass, slope = water_entry.entry_added_mass_and_slope(h, shape, R, length, RHO_SEA, theory)
+    np.testing.assert_array_equal(mass, m_a(h))
+    np.testing.assert_array_equal(slope, analytic)
 
 
 def test_entry_inputs_are_checked():
@@ -479,6 +483,16 @@ def test_axial_drag_mach_factor_is_one_at_low_mach_and_rises_transonically():
     assert np.all(np.diff(sup) < 0.0)
     with pytest.raises(ValueError, match="mach = -0.1"):
         compressible.axial_drag_mach_factor(-0.1)
+
+
+@pytest.mark.parametrize("aspect_ratio", [0.3, 1.0, 2.0, 4.0])
+def test_fin_lift_slope_scalar_path_equals_the_array_path(aspect_ratio):
+    """The hot loop passes one float Mach number (scalar math); an array takes the vectorised
+    formulas: the two agree to round-off over 0 <= M <= 5, both branches and A β = 1."""
+    machs = np.linspace(0.0, 5.0, 2001)
+    array = compressible.fin_lift_slope_mach(aspect_ratio, machs)
+    scalar = [compressible.fin_lift_slope_mach(aspect_ratio, float(m)) for m in machs]
+    np.testing.assert_allclose(scalar, array, rtol=1e-14, atol=0)
 
 
 def test_fin_lift_slope_mach_limits():
