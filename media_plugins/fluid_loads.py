@@ -247,6 +247,10 @@ class FluidLoadModel:
             self.base_area_nose_first[-1] = np.pi * strips.radius_back[-1] ** 2
         if flat_nose:
             self.base_area_tail_first[0] = np.pi * strips.radius_front[0] ** 2
+        # (strip, area m²) of the one separated face, for the hot loop
+        self.base_face_nose_first = (strips.n - 1, float(self.base_area_nose_first[-1]))
+        self.base_face_tail_first = (0, float(self.base_area_tail_first[0]))
+        self.fin_pair_plate_area = self.fin_pair_area * self.fin_plate_cd
 
     def forces(self, k, rho, mu, fraction=None, axial_factor=1.0, fin_factor=1.0):
         """Strip forces (N, body axes, shape (n, 3)) and roll moment (N·m).
@@ -269,23 +273,32 @@ class FluidLoadModel:
         abs_ua = abs(ua)
         sn = k.speed_normal
         half_rho_f = 0.5 * rho * f
-        # cross-flow drag (Re-dependent), opposing the strip's cross-flow velocity
+        # cross-flow drag (Re-dependent), opposing the strip's cross-flow velocity; with fins,
+        # their flat-plate cross-flow drag and their slender-body normal force
         cdn = crossflow_drag_coefficient(sn * (rho / mu * self.diameter))
-        normal_coeff = half_rho_f * (cdn * self.crossflow_area * sn)
+        if self.has_fins:
+            normal_area = cdn * self.crossflow_area
+            normal_area += self.fin_pair_plate_area
+            normal_area *= sn
+            normal_area += self.fin_normal_area * (abs_ua * fin_factor)
+        else:
+            normal_area = cdn * self.crossflow_area * sn
+        normal_coeff = half_rho_f * normal_area
         # axial pressure drag, skin friction and base separation, by direction of motion
         nose_first = ua >= 0.0
         cda = self.cda_nose_first if nose_first else self.cda_tail_first
-        base = self.base_area_nose_first if nose_first else self.base_area_tail_first
         speed_body = k.max_speed
         rho_ref = rho if isinstance(rho, float) else float(np.max(rho))
         cf = skin_friction_coefficient(rho_ref * speed_body * self.length / mu)
-        axial = (-abs_ua * ua * axial_factor) * half_rho_f * (cda + cf * self.side_area)
-        normal_coeff += (2.0 * abs_ua) * half_rho_f * base
+        axial = half_rho_f * (cda + cf * self.side_area)
+        axial *= -abs_ua * ua * axial_factor
+        # the separated base: one face (the base nose-first, a flat nose tail-first)
+        base_strip, base_area = self.base_face_nose_first if nose_first else self.base_face_tail_first
+        if base_area:
+            normal_coeff[base_strip] += 2.0 * abs_ua * half_rho_f[base_strip] * base_area
         p = k.omega[0]
         roll = -float(half_rho_f @ self.hull_roll_area_r3) * cf * abs(p) * p
         if self.has_fins:
-            normal_coeff += half_rho_f * (self.fin_normal_area * (abs_ua * fin_factor)
-                                          + self.fin_pair_area * self.fin_plate_cd * sn)
             roll -= float(half_rho_f @ self.fin_roll_area_arm2) * self.fin_lift_slope * abs_ua * p
         forces = k.u_normal * -normal_coeff[:, None]
         forces[:, 0] = axial

@@ -368,15 +368,18 @@ class Seawater(Medium):
         return None
 
     def _axis_and_axial_speed(self, y):
-        q0, q1, q2, q3 = y[6:10]
+        u, v, w, q0, q1, q2, q3 = y[3:10].tolist()
         n = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
-        axis = np.array([1 - 2 * (q2 * q2 + q3 * q3) / n, 2 * (q1 * q2 + q0 * q3) / n,
-                         2 * (q1 * q3 - q0 * q2) / n])
-        rel = np.asarray(y[3:6]) - self.environment_current()
-        return float(axis[2]), float(np.dot(axis, rel))
+        ax = 1.0 - 2.0 * (q2 * q2 + q3 * q3) / n
+        ay = 2.0 * (q1 * q2 + q0 * q3) / n
+        az = 2.0 * (q1 * q3 - q0 * q2) / n
+        cu, cv, cw = self.environment_current()
+        return az, ax * (u - cu) + ay * (v - cv) + az * (w - cw)
 
-    def environment_current(self):
-        return np.asarray(self.environment.current, dtype=float)
+    def environment_current(self) -> tuple[float, float, float]:
+        """Uniform current (m/s, E-frame): the engine's current value (``current``, kept up to
+        date e.g. from the FMU's ``current.*`` inputs), else the scenario's."""
+        return tuple(getattr(self, "current", self.environment.current))
 
     def _penetration(self, y) -> float:
         """Penetration (m) of the nose tip along the axis below the sea surface."""
@@ -570,7 +573,7 @@ class Seawater(Medium):
         r_max = np.zeros(n)
         wetted = np.zeros(n)
         regime = np.zeros(n, dtype=int)
-        cur = self.environment_current()
+        cur = np.asarray(self.environment_current())
         lo = WATER_COLUMN_MODEL.value("supercavitating_wetted_fraction")
         for i in range(n):
             y = Y[i]

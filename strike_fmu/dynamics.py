@@ -37,6 +37,9 @@ from .immersion import lowest_point, strip_fractions_below
 from .media import StripKinematics
 
 AIR, WATER, SEDIMENT = 0, 1, 2
+#: Below this fraction (1) of a strip in a medium its centroid there is taken at mid-strip (the
+#: centroid is moment/fraction; any finite choice is exact since its weight is the fraction).
+MIN_FRACTION = 1e-12
 
 
 class NonFiniteStateError(FloatingPointError):
@@ -79,6 +82,7 @@ class BodyDynamics:
         self.max_radius = float(np.max(self.radius_ends))
         self.eta_centroid = np.ascontiguousarray(s.centroid_eta, dtype=float)
         self.centroid_shift = self.eta_centroid - 0.5 * (self.eta_front + self.eta_back)
+        self._eta_back_shifted = self.eta_back + self.centroid_shift
         self._zeros = np.zeros(s.n)
         self._ones = np.ones(s.n)
         # strip weights (1, eta, eta² + l²/12) of whole strips (centroids), for the strip sums
@@ -132,9 +136,10 @@ class BodyDynamics:
         self.seabed_z = -self.water_depth
         self.current = np.asarray(current, dtype=float).reshape(3)
         self._current = tuple(self.current.tolist())  # floats for the scalar math of rhs
-        for medium in self.media:  # media may read the mudline's current depth (m)
+        for medium in self.media:  # media may read the mudline's depth (m) and the current (m/s)
             if medium is not None:
                 medium.water_depth = self.water_depth
+                medium.current = self._current
 
     def set_medium(self, index: int, bound_medium) -> None:
         """Replace one bound medium (0 air, 1 water, 2 sediment); its own states keep their slots."""
@@ -143,6 +148,7 @@ class BodyDynamics:
         if old != new:
             raise ValueError(f"medium replacement changes the state layout ({old} -> {new})")
         bound_medium.water_depth = self.water_depth
+        bound_medium.current = self._current
         self.media[index] = bound_medium
 
     # ------------------------------------------------------------------------------------
@@ -175,28 +181,34 @@ class BodyDynamics:
             f_m, m_m = self._below(self.seabed_z, z_cm, axis_z)
         else:
             f_m, m_m = self._zeros, self._zeros
-        if f_m is self._zeros:
-            if f_s is self._zeros:
+        zeros = self._zeros
+        if f_m is zeros:
+            if f_s is zeros:
                 return self._all_air
             if f_s is self._ones:
                 return self._all_water
+            # across the sea surface only
+            f_a, m_a, f_w, m_w = 1.0 - f_s, 0.5 - m_s, f_s, m_s
         elif f_m is self._ones:
             return self._all_sediment
-        if f_m is not self._zeros:
+        elif f_s is self._ones:
+            # across the mudline only
+            f_a, m_a, f_w, m_w = zeros, zeros, 1.0 - f_m, 0.5 - m_m
+        else:
             f_m = np.minimum(f_m, f_s)
             m_m = np.minimum(m_m, m_s)
-        f_w = f_s - f_m
-        m_w = m_s - m_m
-        f_a = 1.0 - f_s
-        m_a = 0.5 - m_s
+            f_a, m_a, f_w, m_w = 1.0 - f_s, 0.5 - m_s, f_s - f_m, m_s - m_m
         fractions = (f_a, f_w, f_m)
         etas = []
         for f, m in ((f_a, m_a), (f_w, m_w), (f_m, m_m)):
-            if f is self._ones or not f.any():
+            if f is zeros or f is self._ones or not f.any():
                 etas.append(self.eta_centroid)
                 continue
-            tbar = np.where(f > 1e-12, m / np.where(f > 1e-12, f, 1.0), 0.5)
-            etas.append(self.eta_back + self.strip_length * tbar + self.centroid_shift)
+            # centroid of the part in this medium: t̄ = moment / fraction along the strip
+            tbar = np.divide(m, f, out=self._halves.copy(), where=f > MIN_FRACTION)
+            tbar *= self.strip_length
+            tbar += self._eta_back_shifted
+            etas.append(tbar)
         return fractions, tuple(etas)
 
     def reach_interfaces_below(self, y) -> None:

@@ -37,6 +37,7 @@ _B = RK45.B
 _E = RK45.E
 _P = RK45.P
 _N_STAGES = RK45.n_stages
+_A_ROWS = [np.ascontiguousarray(_A[s, :s]) for s in range(_N_STAGES)]
 #: Step-size controller constants (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4).
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 #: Relative tolerance (1) on event times located by Brent's method.
@@ -153,13 +154,15 @@ class Simulation:
         k = np.empty((_N_STAGES + 1, y.size))
         k[0] = f
         for s in range(1, _N_STAGES):
-            dy = np.dot(k[:s].T, _A[s, :s]) * h
-            k[s] = rhs(t + _C[s] * h, y + dy)
-        y_new = y + h * np.dot(k[:-1].T, _B)
+            k[s] = rhs(t + _C[s] * h, y + (h * _A_ROWS[s]) @ k[:s])
+        y_new = y + (h * _B) @ k[:-1]
         f_new = rhs(t + h, y_new)
         k[-1] = f_new
-        scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
-        err = np.sqrt(np.mean((np.dot(k.T, _E) * h / scale) ** 2))
+        scale = np.maximum(np.abs(y), np.abs(y_new))
+        scale *= self.rtol
+        scale += self.atol
+        ratio = ((h * _E) @ k) / scale
+        err = math.sqrt(float(ratio @ ratio) / ratio.size)
         return y_new, f_new, err, k
 
     def _dense(self, t0, h, y0, k):
@@ -308,7 +311,9 @@ class Simulation:
         self.dynamics.reach_interfaces_below(self._yi)
 
     def _handle_events(self, t0, t1, dense, y_new, limit=math.inf):
-        g_new = [ev.function(t1, y_new) for ev in self.events]
+        # a ``once`` event that has fired is not evaluated again (its value is kept)
+        g_new = [g if ev.once and ev.name in self.fired else ev.function(t1, y_new)
+                 for ev, g in zip(self.events, self._g)]
         crossings = []
         for i, ev in enumerate(self.events):
             if ev.once and ev.name in self.fired:

@@ -48,11 +48,10 @@ def _G_K(x):
     """Antiderivatives of F(x) (with G(−1) = 0, so G(x) = x for x ≥ 1) and of x·F(x)."""
     xc, root, asin = _segment_parts(x)
     x2 = xc * xc
-    xroot = xc * root
     # G = (−(1 − x²)^1.5 / 3 + x asin x + √(1 − x²)) / π + x / 2
-    g = (root * (2.0 + x2) / 3.0 + xc * asin) / np.pi + 0.5 * xc
-    k = ((xroot * (2.0 * x2 - 1.0) + asin) * 0.125 + ((2.0 * x2 - 1.0) * asin + xroot) * 0.25) / np.pi
-    k = k + 0.25 * x2
+    g = (root * (2.0 + x2) * (1.0 / 3.0) + xc * asin) * (1.0 / np.pi) + 0.5 * xc
+    # K = (x √(1 − x²) (2x² + 1) + (4x² − 1) asin x) / (8π) + x² / 4
+    k = (xc * root * (2.0 * x2 + 1.0) + (4.0 * x2 - 1.0) * asin) * (0.125 / np.pi) + 0.25 * x2
     over = np.maximum(x - 1.0, 0.0)
     return g + over, k + over * (0.5 * (x + 1.0))
 
@@ -130,10 +129,8 @@ def _G_K_scalar(x: float) -> tuple[float, float]:
     root = math.sqrt(1.0 - xc * xc)
     asin = math.asin(xc)
     x2 = xc * xc
-    xroot = xc * root
-    g = (root * (2.0 + x2) / 3.0 + xc * asin) / math.pi + 0.5 * xc
-    k = ((xroot * (2.0 * x2 - 1.0) + asin) * 0.125 + ((2.0 * x2 - 1.0) * asin + xroot) * 0.25) / math.pi
-    k = k + 0.25 * x2
+    g = (root * (2.0 + x2) * (1.0 / 3.0) + xc * asin) * (1.0 / math.pi) + 0.5 * xc
+    k = (xc * root * (2.0 * x2 + 1.0) + (4.0 * x2 - 1.0) * asin) * (0.125 / math.pi) + 0.25 * x2
     over = max(x - 1.0, 0.0)
     return g + over, k + over * (0.5 * (x + 1.0))
 
@@ -211,6 +208,9 @@ def lowest_point(z_cm, axis_z, eta_ends, radius_ends):
 
 def highest_point(z_cm, axis_z, eta_ends, radius_ends):
     """Height (m) of the highest point of the hull (see :func:`lowest_point`)."""
+    if isinstance(axis_z, float) and isinstance(z_cm, float):  # one pose (the hot loop)
+        horizontal = math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
+        return z_cm + float(np.max(eta_ends * axis_z + radius_ends * horizontal))
     axis_z = np.asarray(axis_z, dtype=float)
     horizontal = np.sqrt(np.maximum(1.0 - axis_z * axis_z, 0.0))
     z = np.asarray(z_cm)[..., None] + eta_ends * axis_z[..., None] + radius_ends * horizontal[..., None]

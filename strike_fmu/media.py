@@ -34,8 +34,9 @@ Optional members of a bound medium, used by the engine when present:
   impact pulse), ``inf`` otherwise;
 - ``summary()`` → dict of items for the run summary.
 
-The engine keeps the attribute ``water_depth`` (m, depth of the mudline) of every bound medium
-up to date. In one evaluation of the right-hand side, ``strip_forces`` is called before
+The engine keeps the attributes ``water_depth`` (m, depth of the mudline) and ``current``
+(m/s, E-frame tuple: the uniform water current) of every bound medium up to date (they change
+with the FMU's inputs). In one evaluation of the right-hand side, ``strip_forces`` is called before
 ``density`` and ``extra_axial_added_mass``, which may reuse what it computed.
 
 Everything here is plain Python and NumPy: no pluggy, no I/O in the hot loop.

@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from strike_fmu.immersion import (fraction_below, lowest_point, segment_fraction,
-                                  strip_fractions_below)
+from strike_fmu.immersion import (fraction_below, highest_point, lowest_point,
+                                  segment_fraction, strip_fractions_below)
 
 N = 12
 ETA_FRONT = np.linspace(1.2, -0.9, N)
@@ -90,11 +90,12 @@ def test_many_crossing_strips_take_the_array_form():
     np.testing.assert_allclose(moment, 0.25, atol=1e-12)
 
 
-def test_lowest_point_one_pose_equals_array():
-    """The scalar path of lowest_point against its broadcasting path."""
+@pytest.mark.parametrize("extreme", [lowest_point, highest_point])
+def test_lowest_and_highest_point_one_pose_equals_array(extreme):
+    """The scalar paths of lowest_point and highest_point against their broadcasting path."""
     ends = np.concatenate([ETA_FRONT[:1], ETA_BACK])
     radii = np.concatenate([RADIUS[:1], RADIUS])
     axes = np.linspace(-1.0, 1.0, 41)
-    many = lowest_point(np.full(axes.size, 0.7), axes, ends, radii)
-    one = [lowest_point(0.7, float(a), ends, radii) for a in axes]
+    many = extreme(np.full(axes.size, 0.7), axes, ends, radii)
+    one = [extreme(0.7, float(a), ends, radii) for a in axes]
     np.testing.assert_allclose(one, many, rtol=0, atol=1e-15)
