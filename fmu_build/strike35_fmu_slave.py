@@ -118,8 +118,10 @@ from strike_fmu.engine import MEDIUM_NAMES, Simulation, SimulationError  # noqa:
 from strike_fmu.plugins import build_registry  # noqa: E402
 from strike_fmu.scenario import scenario_from_dict  # noqa: E402
 
-#: Header of serialized FMU states (format version 1): guards against foreign bytes.
-STATE_HEADER = b"STRIKE35-FMU-STATE-1\n"
+#: Header of serialized FMU states (format version 2: the engine state with the interfaces
+#: reached, the step-size controller history and the sampled rows in blocks): guards against
+#: foreign bytes and states of an older format.
+STATE_HEADER = b"STRIKE35-FMU-STATE-2\n"
 #: Relative tolerance (1) on the master's communication time against the FMU's own clock.
 TIME_MATCH_RTOL = 1e-9
 #: Communication times are taken on this grid (s): masters that count integer nanoseconds

@@ -15,7 +15,7 @@ from strike_fmu.constants import PHYSICAL_CONSTANTS
 from strike_fmu.hookspecs import hookimpl
 from strike_fmu.media import Medium, Parameter, lamb_added_mass_coefficients
 
-from .compressible import axial_drag_mach_factor, fin_lift_slope_mach_factor
+from .compressible import axial_drag_mach_factor, fin_lift_slope_mach
 from .fluid_loads import FluidLoadModel
 
 ATMOSPHERE = CoefficientTable(
@@ -127,8 +127,8 @@ class StandardAtmosphere(Medium):
         temperature, rho = _scalar_state(height, self.params["sea_level_temperature"],
                                          self.params["sea_level_pressure"])
         mach = k.max_speed / math.sqrt(_GAMMA * _R * temperature)
-        axial = float(axial_drag_mach_factor(mach))
-        fins = float(fin_lift_slope_mach_factor(self.body.fin_aspect_ratio, mach)) \
+        axial = axial_drag_mach_factor(mach)
+        fins = fin_lift_slope_mach(self.body.fin_aspect_ratio, mach) / self.loads.fin_lift_slope \
             if self.loads.has_fins else 1.0
         return self.loads.forces(k, rho, self.viscosity, axial_factor=axial, fin_factor=fins)
 

@@ -25,6 +25,7 @@ Pure, vectorised functions (physics brief §4: a released bomb can be transonic)
 
 from __future__ import annotations
 
+import bisect
 import math
 
 import numpy as np
@@ -80,13 +81,30 @@ def mach_number(speed, sound_speed):
     return np.abs(np.asarray(speed, dtype=float)) / sound_speed
 
 
+_MACH_LIST = _MACH.tolist()
+_MULTIPLIER_LIST = _MULTIPLIER.tolist()
+
+
+def _interp_scalar(x: float, xs: list, ys: list) -> float:
+    """``np.interp(x, xs, ys)`` for one float (ends held), by bisection: for the hot loop."""
+    if x <= xs[0]:
+        return ys[0]
+    if x >= xs[-1]:
+        return ys[-1]
+    i = bisect.bisect_right(xs, x) - 1
+    return ys[i] + (ys[i + 1] - ys[i]) * (x - xs[i]) / (xs[i + 1] - xs[i])
+
+
 def axial_drag_mach_factor(mach):
     """Multiplier (1) of the incompressible axial drag coefficient at Mach number ``mach``.
 
     ``C_D,G7(M) / C_D,G7(0)``, piecewise linear in M through :data:`AXIAL_DRAG_MACH`: 1 at
     low Mach, rising through the transonic drag rise to 3.4 at M ≈ 1.05, then falling slowly.
     """
-    return np.interp(_mach(mach), _MACH, _MULTIPLIER)
+    m = _mach(mach)
+    if isinstance(m, float):
+        return _interp_scalar(m, _MACH_LIST, _MULTIPLIER_LIST)
+    return np.interp(m, _MACH, _MULTIPLIER)
 
 
 def fin_lift_slope_mach(aspect_ratio, mach):

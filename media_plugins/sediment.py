@@ -234,6 +234,11 @@ class BearingFactorSediment(Medium):
         self.half_cd = 0.5 * p["inertial_drag_coefficient"]
         self.true_law = p["strain_rate_law"] == TRUE_HYPERBOLIC
         self._deep_bearing_factors = np.array([[p["nc_lateral_deep"]], [p["nc_end_deep"]]])
+        self._reg2 = p["regularisation_speed"] ** 2
+        self._radius2 = np.asarray(s.radius, dtype=float) ** 2
+        self._side_adhesion = self.side_area * self.adhesion
+        self._side_adhesion_r = self.side_area_r * self.adhesion * np.asarray(s.radius, dtype=float)
+        self._half_cd_rho = self.half_cd * self._rho_strips
 
     def density(self, depth):
         """Bulk density (kg/m³) of the layer at each ``depth`` (m below the mudline)."""
@@ -272,27 +277,35 @@ class BearingFactorSediment(Medium):
         the resistance to a small sideways motion of a body that penetrates axially finite
         (no Coulomb stiffness) while a body moving sideways meets full lateral bearing.
         """
-        p = self.params
         f = k.fraction
         su = self.strength(k.depth)
         fsr = self.strain_rate_factor(k.speed, su)
-        rho = self.density(k.depth)
-        reg = p["regularisation_speed"]
-        ua = k.u_axial
-        sn = k.speed_normal
-        roll_speed = k.omega[0] * self.strips.radius
-        inv_speed = 1.0 / np.sqrt(k.speed * k.speed + roll_speed * roll_speed + reg * reg)
-        strength = f * fsr * su * inv_speed
-        drag = f * self.half_cd * rho
+        ua = k.axial_velocity
+        p = float(k.omega[0])
+        speed2 = k.speed * k.speed
+        speed2 += self._reg2
+        if p:
+            speed2 += (p * p) * self._radius2  # the roll speed of the strip's surface
+        strength = f * fsr
+        strength *= su
+        strength /= np.sqrt(speed2)
+        drag = f * self._half_cd_rho if not self.layered else f * self.half_cd * self.density(k.depth)
         # lateral and end bearing factors in one evaluation (they differ only in the cap)
         nc_lat, nc_end = self.bearing_factor(k.depth, self._deep_bearing_factors)
-        lateral = self.lateral_area * (strength * nc_lat + drag * sn)
-        face = np.where(ua >= 0.0, self.area_fwd, self.area_aft)
-        axial = -(strength * (face * nc_end + self.side_area * self.adhesion)
-                  + drag * face * np.abs(ua)) * ua
-        forces = -lateral[:, None] * k.u_normal
+        lateral = strength * nc_lat
+        lateral += drag * k.speed_normal
+        lateral *= self.lateral_area
+        face = self.area_fwd if ua >= 0.0 else self.area_aft
+        axial = face * nc_end
+        axial += self._side_adhesion
+        axial *= strength
+        axial += drag * face * abs(ua)
+        axial *= -ua
+        forces = k.u_normal * -lateral[:, None]
         forces[:, 0] = axial
-        roll = -float(np.dot(strength * self.side_area_r * self.adhesion, roll_speed))
+        if not p:
+            return forces, 0.0
+        roll = -float(strength @ self._side_adhesion_r) * p
         return forces, roll
 
 

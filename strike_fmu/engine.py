@@ -126,8 +126,8 @@ class Simulation:
         self.nrejected = 0
         self._last_accepted = None
         self.wall_time = 0.0
-        self._samples_t: list[float] = []
-        self._samples_y: list[np.ndarray] = []
+        # sampled output rows, in blocks: (times (m,), states (m, n)) per integrator step
+        self._samples: list[tuple[np.ndarray, np.ndarray]] = []
         self._event_rows: list[tuple[str, float, np.ndarray]] = []
         self._next_output_index = 0
         if record:
@@ -360,8 +360,7 @@ class Simulation:
         return stop_time, stop_state
 
     def _sample(self, t, y):
-        self._samples_t.append(t)
-        self._samples_y.append(np.array(y, dtype=float))
+        self._samples.append((np.array([t], dtype=float), np.array(y, dtype=float)[None, :]))
 
     def _sample_grid(self, t0, t1, dense):
         dt = self.interval
@@ -373,8 +372,7 @@ class Simulation:
         times = times[times > t0]
         if times.size:
             states = dense(np.minimum(times, t1))
-            self._samples_t.extend(times.tolist())
-            self._samples_y.extend(states)
+            self._samples.append((times, states))
         self._next_output_index = last + 1
 
     # ------------------------------------------------------------------ state for the FMU
@@ -393,7 +391,7 @@ class Simulation:
             "interfaces_reached": list(self.dynamics.interfaces_reached),
             "last_accepted": self._last_accepted,
             "media": [copy.copy(m) for m in self.dynamics.media],
-            "samples": (list(self._samples_t), [y.copy() for y in self._samples_y],
+            "samples": (list(self._samples),  # blocks are never modified: shared
                         list(self._event_rows), self._next_output_index),
         }
 
@@ -417,8 +415,8 @@ class Simulation:
                 current.__dict__.update(copy.copy(m).__dict__)
             else:
                 self.dynamics.set_medium(i, copy.copy(m))
-        ts, ys, ev, nxt = snap["samples"]
-        self._samples_t, self._samples_y = list(ts), [y.copy() for y in ys]
+        blocks, ev, nxt = snap["samples"]
+        self._samples = list(blocks)
         self._event_rows, self._next_output_index = list(ev), nxt
 
     def set_environment(self, water_depth=None, current=None) -> None:
@@ -465,20 +463,19 @@ class Simulation:
         """The :class:`~strike_fmu.results.Result` of what has been integrated so far."""
         from .results import EventRecord, Result
 
-        ts = list(self._samples_t)
-        ys = list(self._samples_y)
-        names = [None] * len(ts)
-        for name, te, ye in self._event_rows:
-            ts.append(te)
-            ys.append(ye)
-            names.append(name)
-        if not ts or ts[-1] < self.t and self.t not in ts:
-            ts.append(self.t)
-            ys.append(self.y.copy())
-            names.append(None)
-        order = np.argsort(np.asarray(ts), kind="stable")
-        T = np.asarray(ts)[order]
-        Y = np.asarray(ys)[order]
+        n = self.y.size
+        times = [block[0] for block in self._samples]
+        states = [block[1] for block in self._samples]
+        for _, te, ye in self._event_rows:
+            times.append(np.array([te], dtype=float))
+            states.append(np.asarray(ye, dtype=float).reshape(1, n))
+        ts = np.concatenate(times) if times else np.zeros(0)
+        if not ts.size or ts[-1] < self.t and not np.any(ts == self.t):
+            ts = np.append(ts, self.t)
+            states.append(self.y.reshape(1, n).copy())
+        order = np.argsort(ts, kind="stable")
+        T = ts[order]
+        Y = np.concatenate(states)[order]
         # drop exact duplicates in time (an event falling on a grid point)
         keep = np.concatenate([[True], np.diff(T) > 0])
         T, Y = T[keep], Y[keep]

@@ -495,6 +495,15 @@ def test_fin_lift_slope_scalar_path_equals_the_array_path(aspect_ratio):
     np.testing.assert_allclose(scalar, array, rtol=1e-14, atol=0)
 
 
+def test_axial_drag_mach_factor_scalar_path_equals_the_table_interpolation():
+    """One float Mach number takes a bisection lookup; arrays np.interp: equal over the table
+    and beyond its ends (held)."""
+    machs = np.concatenate([np.linspace(0.0, 6.0, 3001), compressible._MACH])
+    array = compressible.axial_drag_mach_factor(machs)
+    scalar = [compressible.axial_drag_mach_factor(float(m)) for m in machs]
+    np.testing.assert_allclose(scalar, array, rtol=1e-15, atol=0)
+
+
 def test_fin_lift_slope_mach_limits():
     """M = 0: the incompressible Helmbold slope (factor 1); A → ∞ subsonic: Prandtl–Glauert
     2π/√(1−M²); A → ∞ supersonic: Ackeret 4/√(M²−1); continuous at M = 1 (π A/2)."""
