@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from strike_fmu.coefficients import Coefficient, CoefficientTable
+from strike_fmu.media import lever_preserving_weights
 
 FLUID_LOAD_COEFFICIENTS = CoefficientTable(
     "Fluid strip-load coefficients",
@@ -214,7 +215,10 @@ class FluidLoadModel:
         self.cda_nose_first = self.cd_fwd * strips.frontal_area_fwd + self.base_cd_fwd * strips.frontal_area_aft
         self.cda_tail_first = self.cd_aft * strips.frontal_area_aft + self.base_cd_aft * strips.frontal_area_fwd
         eta_cf = crossflow_efficiency(body.length / body.diameter)
-        self.crossflow_area = eta_cf * 2.0 * strips.radius * strips.length
+        centroids = strips.centroid_eta
+        # cross-flow drag at each strip's projected-area centroid, moved onto the centroids
+        self.crossflow_area = lever_preserving_weights(strips.projected_centroid_eta, centroids) \
+            @ (eta_cf * 2.0 * strips.radius * strips.length)
         self.diameter = 2.0 * strips.radius
         self.side_area = strips.side_area
         self.length = body.length
@@ -231,7 +235,10 @@ class FluidLoadModel:
             hull_at_fins = float(np.dot(weights, strips.radius))
             total = fin_body_normal_force_area(hull_at_fins + body.fin_span, hull_at_fins,
                                                body.fin_aspect_ratio)
-            self.fin_normal_area = total * weights
+            # each strip's fin load at the strip's fin-planform centroid
+            to_centroids = lever_preserving_weights(strips.fin_centroid_eta, centroids)
+            self.fin_normal_area = to_centroids @ (total * weights)
+            self.fin_pair_area = to_centroids @ self.fin_pair_area
         else:
             self.fin_normal_area = np.zeros(strips.n)
         fin_arm = strips.radius + 0.5 * (body.fin_span if self.has_fins else 0.0)
@@ -247,9 +254,11 @@ class FluidLoadModel:
             self.base_area_nose_first[-1] = np.pi * strips.radius_back[-1] ** 2
         if flat_nose:
             self.base_area_tail_first[0] = np.pi * strips.radius_front[0] ** 2
-        # (strip, area m²) of the one separated face, for the hot loop
-        self.base_face_nose_first = (strips.n - 1, float(self.base_area_nose_first[-1]))
-        self.base_face_tail_first = (0, float(self.base_area_tail_first[0]))
+        # the separated faces' loads at the faces themselves (base: the tail end; nose face: the
+        # nose end), moved onto the centroids of the end strips
+        ends = lever_preserving_weights((strips.eta_back[-1], strips.eta_front[0]), centroids)
+        self.base_area_nose_first = ends[:, 0] * self.base_area_nose_first[-1]
+        self.base_area_tail_first = ends[:, 1] * self.base_area_tail_first[0]
         self.fin_pair_plate_area = self.fin_pair_area * self.fin_plate_cd
 
     def forces(self, k, rho, mu, fraction=None, axial_factor=1.0, fin_factor=1.0):
@@ -293,9 +302,8 @@ class FluidLoadModel:
         axial = half_rho_f * (cda + cf * self.side_area)
         axial *= -abs_ua * ua * axial_factor
         # the separated base: one face (the base nose-first, a flat nose tail-first)
-        base_strip, base_area = self.base_face_nose_first if nose_first else self.base_face_tail_first
-        if base_area:
-            normal_coeff[base_strip] += 2.0 * abs_ua * half_rho_f[base_strip] * base_area
+        base = self.base_area_nose_first if nose_first else self.base_area_tail_first
+        normal_coeff += (2.0 * abs_ua) * half_rho_f * base
         p = k.omega[0]
         roll = -float(half_rho_f @ self.hull_roll_area_r3) * cf * abs(p) * p
         if self.has_fins:

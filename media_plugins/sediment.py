@@ -36,7 +36,8 @@ from __future__ import annotations
 import numpy as np
 
 from strike_fmu.hookspecs import hookimpl
-from strike_fmu.media import Medium, Parameter, lamb_added_mass_coefficients
+from strike_fmu.media import (Medium, Parameter, lamb_added_mass_coefficients,
+                              lever_preserving_weights)
 
 SKEMPTON = "Skempton 1951, The bearing capacity of clays, Building Research Congress, London"
 TRUE_1976 = ("True 1976, Undrained vertical penetration into ocean bottom soils, PhD thesis, "
@@ -225,7 +226,9 @@ class BearingFactorSediment(Medium):
         k1, k2 = lamb_added_mass_coefficients(self.body.length, self.body.diameter)
         self.added_mass_coefficients = (p["added_mass_factor"] * k1, p["added_mass_factor"] * k2)
         self.diameter = float(self.body.diameter)
-        self.lateral_area = 2.0 * s.radius * s.length
+        # lateral bearing at each strip's projected-area centroid, moved onto the strip centroids
+        self.lateral_area = lever_preserving_weights(s.projected_centroid_eta, s.centroid_eta) \
+            @ (2.0 * s.radius * s.length)
         self.side_area = s.side_area
         self.side_area_r = s.side_area * s.radius
         self.area_fwd = s.frontal_area_fwd

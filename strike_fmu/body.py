@@ -491,6 +491,12 @@ class Strips:
         flat base face on the last strip.
     fin_area : ndarray
         Planform area (m^2) of all fins inside the strip.
+    projected_centroid_eta : ndarray
+        ``eta`` (m) of the centroid of the strip's projected (meridian) area ``∫ 2 r ds``, where
+        cross-flow loads act; the strip middle where the area is zero.
+    fin_centroid_eta : ndarray
+        ``eta`` (m) of the centroid of the fin planform inside the strip; the strip middle
+        where there is no fin.
     """
 
     s_front: np.ndarray
@@ -509,6 +515,8 @@ class Strips:
     frontal_area_fwd: np.ndarray
     frontal_area_aft: np.ndarray
     fin_area: np.ndarray
+    projected_centroid_eta: np.ndarray
+    fin_centroid_eta: np.ndarray
 
     @property
     def n(self) -> int:
@@ -663,17 +671,24 @@ class Body:
         moment = np.zeros(n)
         side = np.zeros(n)
         fin_area = np.zeros(n)
+        projected_s = mid.copy()
+        fin_s = mid.copy()
         fins = self._fins
         for i in range(n):
             s, r, w, _ = _quadrature(self._pieces, front[i], back[i])
             dv = w * math.pi * r * r
             volume[i] = dv.sum()
             moment[i] = (dv * s).sum()
+            projected = float((w * r).sum())
+            if projected > 0.0:
+                projected_s[i] = float((w * r * s).sum()) / projected
             side[i] = _side_area(self._pieces, front[i], back[i])
             if fins is not None:
                 fs, _, fh, fw = _fin_quadrature(self._pieces, fins, front[i], back[i])
                 da = fw * fh
                 fin_area[i] = fins.count * da.sum()
+                if da.sum() > 0.0:
+                    fin_s[i] = float((da * fs).sum() / da.sum())
                 volume[i] += fins.count * fins.thickness * da.sum()
                 moment[i] += fins.count * fins.thickness * (da * fs).sum()
         centroid_s = np.where(volume > 0, moment / np.where(volume > 0, volume, 1.0), mid)
@@ -692,6 +707,8 @@ class Body:
             radius_front=arr(r_front), radius_back=arr(r_back), radius=arr(r_mid),
             volume=arr(volume), centroid_eta=arr(self.s_cm - centroid_s), side_area=arr(side),
             frontal_area_fwd=arr(fwd), frontal_area_aft=arr(aft), fin_area=arr(fin_area),
+            projected_centroid_eta=arr(self.s_cm - projected_s),
+            fin_centroid_eta=arr(self.s_cm - fin_s),
         )
 
 

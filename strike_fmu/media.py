@@ -288,6 +288,45 @@ class Medium:
         return {"model": self.name, "parameters": dict(self.params)}
 
 
+def lever_preserving_weights(points, centroids) -> np.ndarray:
+    """Matrix (n, m) that moves loads at axial ``points`` (m) onto the strip ``centroids`` (m)
+    keeping their sum and their first moment: column i puts a unit load at ``points[i]`` on the
+    two neighbouring centroids with weights ``1 − a`` and ``a`` such that the weighted mean
+    position is ``points[i]`` (linear interpolation; extrapolation beyond the end strips).
+
+    The engine applies each strip's forces at the strip's centroid; a load whose own centre is
+    elsewhere in the strip (cross-flow drag at the projected-area centroid, a fin's normal force
+    at its planform centroid, the separated base at the base) would otherwise carry a moment
+    arm error of the order of the strip length, a first-order error in the strip count in the
+    pitching moment. With the weights the moment is exact for a uniform cross-flow (and to
+    second order in the strip length for a rotating body, the cross-flow velocity being linear
+    along the axis).
+
+    Parameters
+    ----------
+    points : array (m,)
+        Axial positions (m) of the loads, positive towards the nose.
+    centroids : array (n,)
+        Axial positions (m) of the strip centroids, strictly decreasing (nose first), n >= 2.
+    """
+    points = np.asarray(points, dtype=float)
+    centroids = np.asarray(centroids, dtype=float)
+    n = centroids.size
+    weights = np.zeros((n, points.size))
+    if n == 1:
+        weights[0, :] = 1.0
+        return weights
+    increasing = centroids[::-1]
+    for i, x in enumerate(points):
+        # bracketing pair (j, j + 1) in nose-first order, clamped to the end pairs
+        k = int(np.clip(np.searchsorted(increasing, x) - 1, 0, n - 2))  # in increasing order
+        lo, hi = n - 1 - k, n - 2 - k  # indices of the centroids below and above x
+        a = (x - centroids[lo]) / (centroids[hi] - centroids[lo])
+        weights[lo, i] += 1.0 - a
+        weights[hi, i] += a
+    return weights
+
+
 def smooth_sign(x: np.ndarray, scale: float) -> np.ndarray:
     """Smooth sign function ``x / sqrt(x² + scale²)`` (dimensionless).
 

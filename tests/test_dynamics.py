@@ -591,20 +591,48 @@ def test_more_strips_change_results_within_tolerance_without_cavity(registry):
     """Physics brief §7: doubling N strips changes results only within tolerance. Default
     scenario (mk84, level release from 500 m, 15 m of water, default mud) with the entry
     cavity switched off (water.cavitation = false), n_strips 24 and 32 against 48.
-    Observed convergence (n = 16 … 96) is first order: error ≈ C/n with C ≈ 0.24 for the
-    seabed impact speed and ≈ 0.46 for the burial depths, so 24 → 48 changes them by
-    ≈ 0.5 % and ≈ 1 %. Tolerance 2 % on each: twice the observed change, while a
-    strip-count-dependent load (e.g. a force not scaled by strip size) would change them by
-    tens of percent."""
+    Observed (n = 16/24/32/48/96): seabed impact speed 90.68/90.64/90.61/90.60/90.59 m/s,
+    nose depth 3.844/3.832/3.828/3.826/3.824 m, so 24 → 48 changes them by ≈ 0.04 % and
+    ≈ 0.2 %. Tolerance 2 % on each, as for the test below, while a strip-count-dependent load
+    (e.g. a force not scaled by strip size) would change them by tens of percent."""
     _assert_converged(_strip_convergence(registry, {"water.cavitation": False}))
 
 
+def test_air_flight_attitude_converges_at_second_order_in_the_strip_count(registry):
+    """Each strip's cross-flow drag, fin normal force and separated-base force act at their own
+    centres (projected-area centroid, fin-planform centroid, the base), moved onto the strip
+    centroids with lever-preserving weights (media_plugins.fluid_loads). So the pitching moment
+    in air has no first-order strip error and the pitch at water entry of the default drop
+    (10 s of fin-stabilised flight) converges at second order: the change from 16 to 32 strips
+    is about 4 times that from 32 to 64 (measured 4.3; first order would give 2). Tight
+    integration (rtol 1e-8) so the integration error (< 1e-5 deg) does not blur it."""
+    pitch = []
+    for n in (16, 32, 64):
+        sc = load_scenario(registry=registry, overrides={
+            "solver.n_strips": n, "solver.rtol": 1e-8, "solver.atol": 1e-10,
+            "solver.max_time": 10.3, "output.interval": 0.5, "output.plots": False})
+        sim = Simulation(sc, registry=registry, record=False)
+        sim.advance_to(sc.solver.max_time)
+        _, state = sim.fired["water_entry"]
+        pitch.append(event_pitch_deg(state))
+    ratio = (pitch[0] - pitch[1]) / (pitch[1] - pitch[2])
+    assert ratio > 3.0, pitch
+
+
+def event_pitch_deg(state) -> float:
+    """Pitch (deg, nose-down positive) of the body axis for a 13-element state."""
+    q0, q1, q2, q3 = state[6:10]
+    axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    return math.degrees(math.asin(-axis_z))
+
+
 @pytest.mark.xfail(strict=True, reason=(
-    "with the entry cavity (default seawater) the default scenario's burial does not converge "
-    "with n_strips: nose depth 2.43/1.33/0.66/1.39/1.64 m for n = 16/24/32/48/96, pitch at "
-    "seabed impact 22.4/27.0/29.0 deg for n = 24/32/48; the O(1/n) air-phase attack-angle "
-    "error (0.83/0.69/0.63 deg at water entry for n = 24/48/96) shifts the tail-slap onset "
-    "in the cavity just before the seabed"))
+    "with the entry cavity (default seawater) the default scenario's burial converges with "
+    "n_strips only at first order: nose depth 2.16/1.97/1.90/1.84/1.79 m for "
+    "n = 16/24/32/48/96 (24 and 32 are 7.1 % and 3.3 % from 48, tolerance 2 %), pitch at "
+    "seabed impact 31.1/30.5/30.2/30.0/29.9 deg; the cavity-wall contact (wetted weights and "
+    "planing force sampled at each strip's middle) is resolved only to a strip length, "
+    "while the air flight converges at second order (test above)"))
 def test_more_strips_change_results_within_tolerance_default_scenario(registry):
     """As the test above, on the unchanged default scenario (entry cavity and supercavitation
     on): n_strips 24 and 32 within 2 % of 48 for the seabed impact speed and the burial

@@ -520,3 +520,20 @@ def test_fin_lift_slope_mach_limits():
         pytest.approx(2 * math.pi / math.sqrt(1 - 0.36), rel=1e-6)
     assert float(compressible.fin_lift_slope_mach(big, 2.0)) == \
         pytest.approx(4.0 / math.sqrt(3.0), rel=1e-6)
+
+
+def test_lever_preserving_weights_keep_the_sum_and_the_moment_of_each_load():
+    """Loads at arbitrary axial points (inside, between and beyond the strip centroids) moved
+    onto the centroids: each column sums to 1 and puts its weighted mean at the load's point
+    (1e-12), and uses at most two neighbouring centroids."""
+    from strike_fmu.media import lever_preserving_weights
+
+    centroids = np.sort(np.random.default_rng(3).uniform(-1.5, 1.8, 20))[::-1]
+    points = np.concatenate([np.linspace(-2.0, 2.2, 57), centroids])
+    weights = lever_preserving_weights(points, centroids)
+    np.testing.assert_allclose(weights.sum(axis=0), 1.0, atol=1e-12)
+    np.testing.assert_allclose(centroids @ weights, points, atol=1e-12)
+    nonzero = np.count_nonzero(np.abs(weights) > 1e-15, axis=0)
+    assert nonzero.max() <= 2
+    rows = [np.flatnonzero(np.abs(col) > 1e-15) for col in weights.T]
+    assert all(r.size < 2 or r[1] - r[0] == 1 for r in rows)
