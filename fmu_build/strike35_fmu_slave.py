@@ -182,14 +182,16 @@ class Strike35(Fmi2Slave):
         self.values = dict(info["start_values"])       # parameters and inputs, FMI units
         self.set_by_master: set[str] = set()
         self.applied: dict[str, float] = {}            # inputs in use by the simulation
+        self.unchecked: set[str] = set()               # inputs not yet checked
         self.sim: Simulation | None = None
         self.registry = None
         self.start_time = 0.0
         self.initialized = False
         self.failure: str | None = None
         self.logged_events: set[str] = set()
-        self.outputs: dict | None = None
-        self.outputs_depth: float | None = None
+        self.outputs: dict | None = None               # outputs of the current state
+        self.outputs_input = None                      # the seabed.depth input they were for
+        self.frozen_outputs: tuple | None = None       # (depth m, outputs) of the body at rest
         for variable in interface.VARIABLES:
             self._register(variable)
 
@@ -220,17 +222,26 @@ class Strike35(Fmi2Slave):
             self.sim = None  # set up again with this value
 
     def _output(self, name: str):
+        outputs = self.outputs
+        if outputs is not None and self.values["seabed.depth"] == self.outputs_input:
+            return outputs[name]  # the master reads every output after each step
         if self.sim is None and self.failure is None:
             self._start()
         if self.sim is None:
             return self._fallback_output(name)
-        depth = self.values["seabed.depth"]
+        given = self.values["seabed.depth"]
+        depth = given
         if not (isinstance(depth, (int, float)) and math.isfinite(depth) and depth > 0.0):
             depth = self.sim.dynamics.water_depth
-        if self.outputs is None or self.outputs_depth != depth:
-            self.outputs = interface.output_values(self.sim, depth)
-            self.outputs_depth = depth
-        return self.outputs[name]
+        if self.sim.finished and self.frozen_outputs is not None \
+                and self.frozen_outputs[0] == depth:
+            outputs = self.frozen_outputs[1]  # the body is at rest: its outputs do not change
+        else:
+            outputs = interface.output_values(self.sim, depth)
+            if self.sim.finished:
+                self.frozen_outputs = (depth, outputs)
+        self.outputs, self.outputs_input = outputs, given
+        return outputs[name]
 
     @staticmethod
     def _fallback_output(name: str):
@@ -275,7 +286,9 @@ class Strike35(Fmi2Slave):
                 if value is not None:
                     self.values[variable.name] = value
         self.applied = {v.name: self.values[v.name] for v in interface.INPUTS}
+        self.unchecked = {v.name for v in interface.INPUTS}  # checked before the first step
         self.outputs = None
+        self.frozen_outputs = None
         self._log_setup(scenario, overrides, ignored)
 
     def _log_setup(self, scenario, overrides, ignored) -> None:
@@ -343,14 +356,18 @@ class Strike35(Fmi2Slave):
         """Check the inputs; hand changed ones to the simulation. False (logged) if one is bad."""
         sim = self.sim
         sediment = sim.media_entries[2].cls
+        changed = [v for v in interface.INPUTS if self.values[v.name] != self.applied[v.name]]
+        # the inputs in use were checked when they were applied: check the changed ones (and,
+        # before the first step, all)
+        check = [v for v in interface.INPUTS if v in changed or v.name in self.unchecked]
         problems = [interface.input_problem(v.name, self.values[v.name], sediment)
-                    for v in interface.INPUTS]
+                    for v in check]
         problems = [p for p in problems if p]
         if problems:
             self._log("; ".join(problems) + ". The step is not taken.", Fmi2Status.discard,
                       LOG_INPUTS)
             return False
-        changed = [v for v in interface.INPUTS if self.values[v.name] != self.applied[v.name]]
+        self.unchecked = set()
         if not changed:
             return True
         names = {v.name for v in changed}
@@ -374,6 +391,8 @@ class Strike35(Fmi2Slave):
 
     def _log_new_events(self) -> None:
         sim = self.sim
+        if len(sim.fired) + (sim.stop_reason == "max_time") <= len(self.logged_events):
+            return  # nothing new (the common case)
         for name, (te, ye) in sorted(sim.fired.items(), key=lambda item: item[1][0]):
             if name in self.logged_events:
                 continue
@@ -404,7 +423,8 @@ class Strike35(Fmi2Slave):
                       LOG_STATE)
         return {
             "values": dict(self.values), "set_by_master": sorted(self.set_by_master),
-            "applied": dict(self.applied), "start_time": self.start_time,
+            "applied": dict(self.applied), "unchecked": sorted(self.unchecked),
+            "start_time": self.start_time,
             "initialized": self.initialized, "failure": self.failure,
             "logged_events": sorted(self.logged_events),
             "scenario": None if sim is None else sim.scenario.to_dict(),
@@ -416,11 +436,13 @@ class Strike35(Fmi2Slave):
         self.values = dict(state["values"])
         self.set_by_master = set(state["set_by_master"])
         self.applied = dict(state["applied"])
+        self.unchecked = set(state["unchecked"])
         self.start_time = state["start_time"]
         self.initialized = state["initialized"]
         self.failure = state["failure"]
         self.logged_events = set(state["logged_events"])
         self.outputs = None
+        self.frozen_outputs = None
         if state["simulation"] is None:
             self.sim = None
             return

@@ -115,6 +115,8 @@ class Simulation:
         self.dynamics.interfaces_reached = [False, False]
         self.dynamics.reach_interfaces_below(self.y)
         self._ti, self._yi, self._dense_data = self.t, self.y, None
+        #: an accepted step whose first event lies beyond the reported time (see _finish_step)
+        self._pending = None
         self._f = self.dynamics.rhs(self.t, self.y)
         self._check_finite(self.t, self._f, "initial derivative")
         self._h = self._initial_step()
@@ -237,6 +239,16 @@ class Simulation:
             self.t = max(self.t, t_end)
             return
         limit = min(t_end, self.max_time)
+        if self._pending is not None:
+            dense_data, y_new, f_new, first_event = self._pending
+            if limit < first_event:  # still before the waiting step's first event
+                dense = self._dense(*dense_data)
+                if self.record:
+                    self._sample_grid(dense_data[0], limit, dense)
+                self.t, self.y = limit, dense(limit)
+                return
+            self._pending = None
+            self._finish_step(dense_data, y_new, f_new, limit)
         step_limits = [m.max_step_now for m in self.dynamics.media if hasattr(m, "max_step_now")]
         while self._ti < limit and not self.finished:
             h = min(self._h, self.max_step, self.max_time - self._ti)
@@ -263,10 +275,7 @@ class Simulation:
                         f"{self.medium_name(self._yi)}: state = "
                         f"{np.array2string(self._yi, precision=6)}")
             self.nsteps += 1
-            t0 = self._ti
-            dense_data = (t0, h, self._yi, k)
-            dense = self._dense(*dense_data)
-            t1 = t0 + h
+            dense_data = (self._ti, h, self._yi, k)
             factor = MAX_FACTOR if err == 0 else min(MAX_FACTOR, SAFETY * err ** -0.2)
             if rejected:
                 factor = min(factor, 1.0)  # no growth right after a rejection (Hairer et al.)
@@ -280,19 +289,13 @@ class Simulation:
                 factor = min(factor, max(MIN_FACTOR, SAFETY * err ** -0.2 * trend))
             self._last_accepted = (h, err)
             self._h = h * factor
-            stop_time, stop_state = self._handle_events(t0, t1, dense, y_new, limit)
-            if stop_time is not None:  # event, or an event beyond t_end: the step ends there
-                t1, y_new = stop_time, stop_state
-                f_new = self.dynamics.rhs(t1, y_new)
-                self._h = min(self._h, h)
-                self._last_accepted = None
-            if self.record:
-                self._sample_grid(t0, t1, dense)
-            self._ti, self._yi, self._f = t1, y_new, f_new
-            self._dense_data = dense_data
-            self._check_finite(self._ti, self._yi, "state")
+            if not self._finish_step(dense_data, y_new, f_new, limit):
+                break  # its first event lies beyond t_end: the step waits (self._pending)
         if self.finished:  # a terminal event: the state is frozen at the event
             self.t, self.y = self._ti, self._yi
+            return
+        if self._pending is not None:
+            self.t, self.y = limit, self._dense(*self._pending[0])(limit)
             return
         if self._ti > limit and self._dense_data is not None:
             self.t, self.y = limit, self._dense(*self._dense_data)(limit)
@@ -304,10 +307,44 @@ class Simulation:
             if self.record:
                 self._event_rows.append(("max_time", self.t, self.y.copy()))
 
+    def _finish_step(self, dense_data, y_new, f_new, limit) -> bool:
+        """Handle the events of an accepted step and commit it (False: it waits, see below).
+
+        ``dense_data`` is ``(t0, h, y0, k)``. The step ends at its first event, whose media
+        hooks run there. If that event lies beyond ``limit`` (the time being reported), the
+        event must not be committed yet (the master may change inputs or restore a state at
+        ``limit``): the step is kept whole as ``_pending``, the state at ``limit`` is its dense
+        output, and it is finished when a later ``advance_to`` reaches the event. So the
+        integrator's steps, and the results, do not depend on the communication points.
+        """
+        t0, h, _, _ = dense_data
+        dense = self._dense(*dense_data)
+        t1 = t0 + h
+        g_start = self._g
+        stop_time, stop_state, first_beyond = self._handle_events(t0, t1, dense, y_new, limit)
+        if first_beyond is not None:
+            self._g = g_start
+            self._pending = (dense_data, y_new, f_new, first_beyond)
+            if self.record:
+                self._sample_grid(t0, limit, dense)
+            return False
+        if stop_time is not None:  # an event: the step ends there
+            t1, y_new = stop_time, stop_state
+            f_new = self.dynamics.rhs(t1, y_new)
+            self._h = min(self._h, h)
+            self._last_accepted = None
+        if self.record:
+            self._sample_grid(t0, t1, dense)
+        self._ti, self._yi, self._f = t1, y_new, f_new
+        self._dense_data = dense_data
+        self._check_finite(self._ti, self._yi, "state")
+        return True
+
     def _sync_integrator(self) -> None:
         """Restart the integrator from the reported state (after inputs or media change)."""
         self._ti, self._yi = self.t, np.array(self.y, dtype=float)
         self._dense_data = None
+        self._pending = None
         self.dynamics.reach_interfaces_below(self._yi)
 
     def _handle_events(self, t0, t1, dense, y_new, limit=math.inf):
@@ -325,14 +362,10 @@ class Simulation:
                 te = brentq(lambda t: fn(t, dense(t)), t0, t1,
                             xtol=EVENT_TIME_RTOL * max(1.0, abs(t1)), rtol=4 * np.finfo(float).eps)
                 crossings.append((te, i))
+        if crossings and min(crossings)[0] > limit:
+            return None, None, min(crossings)[0]  # the first event lies beyond the reported time
         self._g = g_new
         stop_time, stop_state = None, None
-        if crossings and min(crossings)[0] > limit:
-            # the first event lies beyond the reporting time: end the step at the reporting time
-            # so the event is handled when the reported state reaches it
-            stop_time, stop_state = limit, dense(limit)
-            self._g = [ev.function(stop_time, stop_state) for ev in self.events]
-            return stop_time, stop_state
         for te, i in sorted(crossings):
             ev = self.events[i]
             ye = dense(te)
@@ -357,7 +390,7 @@ class Simulation:
             break
         if stop_time is not None:
             self._g = [ev.function(stop_time, stop_state) for ev in self.events]
-        return stop_time, stop_state
+        return stop_time, stop_state, None
 
     def _sample(self, t, y):
         self._samples.append((np.array([t], dtype=float), np.array(y, dtype=float)[None, :]))
@@ -390,6 +423,10 @@ class Simulation:
             "water_depth": self.dynamics.water_depth, "current": self.dynamics.current.copy(),
             "interfaces_reached": list(self.dynamics.interfaces_reached),
             "last_accepted": self._last_accepted,
+            "pending": None if self._pending is None else
+            ((self._pending[0][0], self._pending[0][1], self._pending[0][2].copy(),
+              self._pending[0][3].copy()), self._pending[1].copy(), self._pending[2].copy(),
+             self._pending[3]),
             "media": [copy.copy(m) for m in self.dynamics.media],
             "samples": (list(self._samples),  # blocks are never modified: shared
                         list(self._event_rows), self._next_output_index),
@@ -408,6 +445,9 @@ class Simulation:
         self.dynamics.set_environment(snap["water_depth"], snap["current"])
         self.dynamics.interfaces_reached = list(snap["interfaces_reached"])
         self._last_accepted = snap["last_accepted"]
+        p = snap["pending"]
+        self._pending = None if p is None else \
+            ((p[0][0], p[0][1], p[0][2].copy(), p[0][3].copy()), p[1].copy(), p[2].copy(), p[3])
         for i, m in enumerate(snap["media"]):
             current = self.dynamics.media[i]
             if type(current) is type(m):

@@ -510,23 +510,28 @@ def output_values(sim, water_depth: float | None = None) -> dict[str, Any]:
         Output name → value (SI units, rad).
     """
     from .burial import burial_measures
-    from .frames import heading_of_axis, pitch_of_axis, rotation_matrix
+    from .frames import heading_of_axis, pitch_of_axis
 
     d = sim.dynamics
     depth = d.water_depth if water_depth is None else float(water_depth)
     y = np.asarray(sim.y, dtype=float)
-    rot = rotation_matrix(y[6:10])
-    axis = rot[:, 0]
-    axis_z = float(axis[2])
-    speed_h = math.hypot(y[3], y[4])
-    fallback = math.atan2(y[4], y[3]) if speed_h > 1e-9 else sim.scenario.release.heading
+    # body x (the axis) and body y in E-frame components: the first two columns of R(q)
+    q0, q1, q2, q3 = y[6:10].tolist()
+    sq = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    axis = (1.0 - sq * (q2 * q2 + q3 * q3), sq * (q1 * q2 + q0 * q3), sq * (q1 * q3 - q0 * q2))
+    body_y = (sq * (q1 * q2 - q0 * q3), 1.0 - sq * (q1 * q1 + q3 * q3), sq * (q2 * q3 + q0 * q1))
+    axis_z = axis[2]
+    vx, vy = float(y[3]), float(y[4])
+    fallback = math.atan2(vy, vx) if math.hypot(vx, vy) > 1e-9 else sim.scenario.release.heading
     heading = heading_of_axis(axis, fallback)
     # roll: angle of the body y axis from the paper's horizontal j_M = k × i_M (heading normal)
+    # and from k_M = i_M × j_M
     j_m = (-math.sin(heading), math.cos(heading), 0.0)
-    k_m = np.cross(axis, j_m)
-    roll = math.atan2(float(np.dot(rot[:, 1], k_m)), float(np.dot(rot[:, 1], j_m)))
+    k_m = (-axis[2] * j_m[1], axis[2] * j_m[0], axis[0] * j_m[1] - axis[1] * j_m[0])
+    roll = math.atan2(body_y[0] * k_m[0] + body_y[1] * k_m[1] + body_y[2] * k_m[2],
+                      body_y[0] * j_m[0] + body_y[1] * j_m[1])
     pitch, heading, roll = [pitch_of_axis(axis)], [heading], [roll]
-    lowest = float(d.lowest_z(y[2], axis_z))
+    lowest = float(d.lowest_z(float(y[2]), axis_z))
     medium = 2 if lowest < -depth else (1 if lowest < 0.0 else 0)
     if medium == 2:
         # Burial depends only on the height above the mudline: measure with the engine's
@@ -546,7 +551,7 @@ def output_values(sim, water_depth: float | None = None) -> dict[str, Any]:
         "burial.nose_depth": burial["nose_depth"],
         "burial.percent_volume": burial["percent_volume"],
     }
-    values.update(water_column_values(sim, y))
+    values.update(water_column_values(sim, y, lowest))
     return {name: (float(v) if isinstance(v, (float, np.floating)) else v)
             for name, v in values.items()}
 
@@ -559,18 +564,23 @@ WATER_COLUMN_OUTPUTS = {
 }
 
 
-def water_column_values(sim, y) -> dict[str, Any]:
+def water_column_values(sim, y, lowest: float | None = None) -> dict[str, Any]:
     """Cavity and bubble outputs (``cavity.*``, ``bubble.*``) for the state ``y`` of ``sim``.
 
     Taken from the media's ``diagnostics`` and own states (the built-in ``seawater`` model);
-    0 (regime 0) for a water model without them or before the body is in the water.
+    0 (regime 0) for a water model without them or before the body is in the water. ``lowest``:
+    the height (m) of the body's lowest point for ``y``, if already known.
     """
     values = {"cavity.sigma": 0.0, "cavity.length": 0.0, "cavity.radius": 0.0,
               "cavity.wetted_fraction": 0.0, "cavity.regime": 0, "bubble.radius": 0.0,
               "bubble.rate": 0.0}
     d = sim.dynamics
     columns = {}
-    if y[2] < 0.0 or d.lowest_z(y[2], 2.0 * (y[7] * y[9] - y[6] * y[8])) < 0.0:
+    if lowest is None:  # height (m) of the body's lowest point
+        q0, q1, q2, q3 = y[6:10].tolist()
+        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        lowest = d.lowest_z(float(y[2]), axis_z)
+    if y[2] < 0.0 or lowest < 0.0:
         for medium in d.media:
             diagnose = getattr(medium, "diagnostics", None)
             if diagnose is not None:
@@ -689,11 +699,14 @@ def _state_between(T, Y, i: int, t: float) -> np.ndarray:
     return y
 
 
-def _first_crossing(T, Y, g, start: int = 1) -> tuple[int, float] | None:
-    """First downward zero crossing of ``g(state)`` between samples: (index after it, time s)."""
+def _first_crossing(T, Y, g, start: int = 1, values=None) -> tuple[int, float] | None:
+    """First downward zero crossing of ``g(state)`` between samples: (index after it, time s).
+
+    ``values``: ``g`` at every sample, if already known (array)."""
     from scipy.optimize import brentq
 
-    values = [g(y) for y in Y]
+    if values is None:
+        values = [g(y) for y in Y]
     for i in range(start, len(T)):
         if values[i - 1] > 0.0 >= values[i]:
             return i, float(brentq(lambda t: g(_state_between(T, Y, i, t)), T[i - 1], T[i]))
@@ -734,8 +747,12 @@ def result_from_outputs(scenario, columns: Mapping[str, np.ndarray], registry=No
     events = [EventRecord("release", float(T[0]), event_values(sim, T[0], Y[0]))]
     extra_t, extra_y = [], []
     start = 1
+    q = Y[:, 6:10]
+    axis_z_all = 2.0 * (q[:, 1] * q[:, 3] - q[:, 0] * q[:, 2]) / np.sum(q * q, axis=1)
+    lowest_all = d.lowest_z(Y[:, 2], axis_z_all)
     for name, level in (("water_entry", 0.0), ("seabed_impact", d.seabed_z)):
-        found = _first_crossing(T, Y, lambda y: lowest(y) - level, start)
+        found = _first_crossing(T, Y, lambda y: lowest(y) - level, start,
+                                values=lowest_all - level)
         if found is None:
             continue
         i, te = found
@@ -857,7 +874,7 @@ def run_fmu(fmu_path: str | Path, out_dir: str | Path | None = None, step_size: 
     from fmpy.fmi2 import fmi2Discard
 
     from .engine import SimulationError
-    from .plugins import build_registry
+    from .plugins import get_registry
 
     fmu_path = Path(fmu_path)
     if not fmu_path.is_file():
@@ -875,7 +892,7 @@ def run_fmu(fmu_path: str | Path, out_dir: str | Path | None = None, step_size: 
     unzipdir = Path(tempfile.mkdtemp(prefix="strike35_fmu_"))
     try:
         fmpy.extract(str(fmu_path), str(unzipdir))
-        registry = build_registry()
+        registry = get_registry()
         scenario, _, _ = load_fmu_scenario(values, unzipdir / "resources", registry)
         step = float(step_size if step_size is not None else scenario.output.interval)
         stop = float(stop_time if stop_time is not None else scenario.solver.max_time)

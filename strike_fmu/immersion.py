@@ -199,7 +199,7 @@ def lowest_point(z_cm, axis_z, eta_ends, radius_ends):
     """
     if isinstance(axis_z, float) and isinstance(z_cm, float):  # one pose (the hot loop)
         horizontal = math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
-        return z_cm + float(np.min(eta_ends * axis_z - radius_ends * horizontal))
+        return z_cm + float((eta_ends * axis_z - radius_ends * horizontal).min())
     axis_z = np.asarray(axis_z, dtype=float)
     horizontal = np.sqrt(np.maximum(1.0 - axis_z * axis_z, 0.0))
     z = np.asarray(z_cm)[..., None] + eta_ends * axis_z[..., None] - radius_ends * horizontal[..., None]
@@ -210,7 +210,7 @@ def highest_point(z_cm, axis_z, eta_ends, radius_ends):
     """Height (m) of the highest point of the hull (see :func:`lowest_point`)."""
     if isinstance(axis_z, float) and isinstance(z_cm, float):  # one pose (the hot loop)
         horizontal = math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
-        return z_cm + float(np.max(eta_ends * axis_z + radius_ends * horizontal))
+        return z_cm + float((eta_ends * axis_z + radius_ends * horizontal).max())
     axis_z = np.asarray(axis_z, dtype=float)
     horizontal = np.sqrt(np.maximum(1.0 - axis_z * axis_z, 0.0))
     z = np.asarray(z_cm)[..., None] + eta_ends * axis_z[..., None] + radius_ends * horizontal[..., None]

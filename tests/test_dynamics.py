@@ -496,6 +496,28 @@ def test_the_step_that_reaches_the_mudline_is_not_rejected(registry):
     assert speed == pytest.approx(math.sqrt(release_speed**2 + 2 * g * gap), rel=1e-12)
 
 
+@pytest.mark.parametrize("step", [0.02, 0.013])
+def test_advancing_in_communication_steps_is_the_same_integration(registry, step):
+    """The FMU advances the engine one communication step at a time. The integrator's steps
+    do not stop at those times, and an event that lies beyond the time being reported waits
+    with its step (``Simulation._finish_step``) until a later call reaches it, so the default
+    drop advanced in steps of ``step`` takes exactly the steps of one ``advance_to`` to the end:
+    the same evaluations, the same events at the same times and the same final state, bit for
+    bit."""
+    sc = load_scenario(registry=registry, overrides={"output.plots": False})
+    whole = Simulation(sc, registry=registry, record=False)
+    whole.advance_to(sc.solver.max_time)
+    stepped = Simulation(sc, registry=registry, record=False)
+    k = 0
+    while not stepped.finished:
+        k += 1
+        stepped.advance_to(k * step)
+    assert stepped.dynamics.nfev == whole.dynamics.nfev
+    assert {n: t for n, (t, _) in stepped.fired.items()} == \
+        {n: t for n, (t, _) in whole.fired.items()}
+    np.testing.assert_array_equal(stepped.y, whole.y)
+
+
 # --------------------------------------------------------------------------------------------
 # 6. and 7. symmetry and invariance with the built-in media
 # --------------------------------------------------------------------------------------------
