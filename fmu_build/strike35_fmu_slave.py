@@ -192,6 +192,7 @@ class Strike35(Fmi2Slave):
         self.outputs: dict | None = None               # outputs of the current state
         self.outputs_input = None                      # the seabed.depth input they were for
         self.frozen_outputs: tuple | None = None       # (depth m, outputs) of the body at rest
+        self.real_table: dict | None = None            # see get_real
         for variable in interface.VARIABLES:
             self._register(variable)
 
@@ -220,6 +221,23 @@ class Strike35(Fmi2Slave):
         if not self.initialized:
             self.set_by_master.add(name)
             self.sim = None  # set up again with this value
+
+    def get_real(self, vrs):
+        """All requested Real values in one pass (the master reads every output after each
+        step): the outputs come from one :func:`strike_fmu.fmu.output_values` per state."""
+        table = self.real_table
+        if table is None:  # value reference -> (name, is an output), built on first use
+            table = self.real_table = {
+                vr: (var.name, interface.VARIABLE_BY_NAME[var.name].causality == "output")
+                for vr, var in self.vars.items() if isinstance(var, Real)}
+        values = []
+        for vr in vrs:
+            entry = table.get(vr)
+            if entry is None:
+                raise TypeError(f"Variable with valueReference={vr} is not of type Real!")
+            name, is_output = entry
+            values.append(float(self._output(name) if is_output else self.values[name]))
+        return values
 
     def _output(self, name: str):
         outputs = self.outputs
