@@ -231,9 +231,10 @@ class Simulation:
         """Step the integrator past ``t_end`` and report the interpolated state there.
 
         The integrator's own steps are not cut at ``t_end`` (only at ``max_time`` and at
-        events), so results do not depend on how often ``advance_to`` is called beyond the
-        dense-output interpolation; the reported state (``t``, ``y``) is the dense output at
-        ``t_end``, the integrator's state (``_ti``, ``_yi``) lies ahead of it.
+        events; a step whose first event lies beyond ``t_end`` waits, see :meth:`_finish_step`),
+        so the integration does not depend on how often ``advance_to`` is called; the reported
+        state (``t``, ``y``) is the dense output at ``t_end``, the integrator's state (``_ti``,
+        ``_yi``) lies ahead of it (or, for a waiting step, at its start).
         """
         if self.finished:
             self.t = max(self.t, t_end)
