@@ -192,7 +192,7 @@ class Strike35(Fmi2Slave):
         self.outputs: dict | None = None               # outputs of the current state
         self.outputs_input = None                      # the seabed.depth input they were for
         self.frozen_outputs: tuple | None = None       # (depth m, outputs) of the body at rest
-        self.real_table: dict | None = None            # see get_real
+        self.value_tables: dict | None = None          # see _get_values
         for variable in interface.VARIABLES:
             self._register(variable)
 
@@ -225,18 +225,32 @@ class Strike35(Fmi2Slave):
     def get_real(self, vrs):
         """All requested Real values in one pass (the master reads every output after each
         step): the outputs come from one :func:`strike_fmu.fmu.output_values` per state."""
-        table = self.real_table
-        if table is None:  # value reference -> (name, is an output), built on first use
-            table = self.real_table = {
-                vr: (var.name, interface.VARIABLE_BY_NAME[var.name].causality == "output")
-                for vr, var in self.vars.items() if isinstance(var, Real)}
+        return self._get_values(vrs, Real, float)
+
+    def get_integer(self, vrs):
+        """As :meth:`get_real`, for the Integer variables."""
+        return self._get_values(vrs, Integer, int)
+
+    def get_boolean(self, vrs):
+        """As :meth:`get_real`, for the Boolean variables."""
+        return self._get_values(vrs, Boolean, bool)
+
+    def _get_values(self, vrs, kind, convert):
+        tables = self.value_tables
+        if tables is None:  # per type: value reference -> (name, is an output), built once
+            tables = self.value_tables = {
+                cls: {vr: (var.name, interface.VARIABLE_BY_NAME[var.name].causality == "output")
+                      for vr, var in self.vars.items() if isinstance(var, cls)}
+                for cls in (Real, Integer, Boolean)}
+        table = tables[kind]
         values = []
         for vr in vrs:
             entry = table.get(vr)
             if entry is None:
-                raise TypeError(f"Variable with valueReference={vr} is not of type Real!")
+                raise TypeError(f"Variable with valueReference={vr} is not of type "
+                                f"{kind.__name__}!")
             name, is_output = entry
-            values.append(float(self._output(name) if is_output else self.values[name]))
+            values.append(convert(self._output(name) if is_output else self.values[name]))
         return values
 
     def _output(self, name: str):

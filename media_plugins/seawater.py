@@ -52,7 +52,8 @@ from strike_fmu.events import Event
 from strike_fmu.frames import rotation_matrix
 from strike_fmu.immersion import highest_point
 from strike_fmu.hookspecs import hookimpl
-from strike_fmu.media import Medium, Parameter, lamb_added_mass_coefficients
+from strike_fmu.media import (Medium, Parameter, lamb_added_mass_coefficients,
+                              lever_preserving_weights)
 
 from . import bubble as bubble_law
 from . import cavity as cavity_law
@@ -219,6 +220,10 @@ class Seawater(Medium):
         self._x_profile = np.where(self.behind, self.x_behind, -1.0)
         self._x_offset = np.where(self.behind, self.x_behind, 0.0)
         self.radius = np.asarray(s.radius, dtype=float)
+        # the base (where the bubble force acts) on the centroids of the last two strips
+        base = lever_preserving_weights((s.eta_back[-1],), s.centroid_eta)[:, 0]
+        self._base_strips = (s.n - 1, max(s.n - 2, 0))
+        self._base_weights = (float(base[-1]), float(base[-2]) if s.n > 1 else 0.0)
         # a strip's share of one planing contact zone: its length per body diameter
         self._contact_extent = np.divide(s.length, 2.0 * self.radius,
                                          out=np.zeros(s.n), where=self.radius > 0.0)
@@ -511,7 +516,13 @@ class Seawater(Medium):
             rdot = float(k.state[1])
             # eq. 17 with V_w − V = −(velocity relative to the water), at the base
             scale = 2.0 * math.pi * bubble_r**2 * self.rho * rdot
-            forces[-1] -= scale * k.velocity[-1]
+            # the velocity at the base, and the force there moved onto the end strips' centroids
+            # with lever-preserving weights (strike_fmu.media.lever_preserving_weights)
+            i, j = self._base_strips
+            wi, wj = self._base_weights
+            base_velocity = wi * k.velocity[i] + wj * k.velocity[j]
+            forces[i] -= (wi * scale) * base_velocity
+            forces[j] -= (wj * scale) * base_velocity
         return forces, roll
 
     def _add_planing(self, forces, k, rc, gap, weights, f):

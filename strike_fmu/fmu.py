@@ -900,8 +900,20 @@ def run_fmu(fmu_path: str | Path, out_dir: str | Path | None = None, step_size: 
         at_rest_vr = next(v.valueReference for v in description.modelVariables
                           if v.name == "body.at_rest")
 
+        at_rest_column = []
+
         def step_finished(time, recorder):
-            return not (stop_at_rest and recorder.fmu.getBoolean([at_rest_vr])[0])
+            if not stop_at_rest:
+                return True
+            # the row fmpy has just recorded (fmpy 0.3 Recorder: rows of (time, *outputs) in
+            # the order of its cols) holds body.at_rest: no extra call into the FMU per step
+            if not at_rest_column:
+                names = [col[0] for col in getattr(recorder, "cols", ())]
+                at_rest_column.append(names.index("body.at_rest") if "body.at_rest" in names
+                                      and getattr(recorder, "rows", None) else None)
+            if at_rest_column[0] is None:
+                return not recorder.fmu.getBoolean([at_rest_vr])[0]
+            return not recorder.rows[-1][at_rest_column[0]]
 
         started = _time.perf_counter()
         # pythonfmu 0.7.0 passes the FMU's messages on only with debug logging on

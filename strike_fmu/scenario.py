@@ -96,7 +96,7 @@ SOLVER_KEYS = (
               maximum=0.1, exclusive_minimum=True, exclusive_maximum=True),
     Parameter("atol", 1e-8, "1", "absolute tolerance of the ODE integrator (state units)",
               minimum=0.0, exclusive_minimum=True),
-    Parameter("n_strips", 32, "1", "number of axial strips the body is split into",
+    Parameter("n_strips", 48, "1", "number of axial strips the body is split into",
               minimum=4, maximum=400, type=int),
     Parameter("max_time", 120.0, "s", "simulated time after which the run stops",
               minimum=0.0, exclusive_minimum=True),

@@ -159,16 +159,17 @@ def test_clip_below_keeps_the_part_under_the_level():
 # outputs
 @pytest.fixture(scope="module")
 def oblique_drop(tmp_path_factory):
-    """A MK-84 striking stiff mud at 25 m/s, 30 deg: partly buried at rest."""
+    """A MK-84 striking stiff clay at 15 m/s, 30 deg: partly buried at rest (about 60 % of
+    its volume; at 25 m/s into 8 kPa mud it was wholly buried, 100 % to round-off)."""
     registry = build_registry(entry_points=False)
     body = make_body("mk84")
     theta = math.radians(30.0)
     data = {"body": {"preset": "mk84"},
-            "release": {"altitude": MUDLINE + body.s_cm * math.sin(theta) + 0.3, "speed": 25.0,
+            "release": {"altitude": MUDLINE + body.s_cm * math.sin(theta) + 0.3, "speed": 15.0,
                         "flight_path_deg": 30.0},
             "environment": {"water_depth": WATER_DEPTH},
             "air": {"model": "vacuum"}, "water": {"model": "vacuum"},
-            "sediment": {"su0": 8000.0, "su_gradient": 4000.0},
+            "sediment": {"su0": 20000.0, "su_gradient": 10000.0},
             "output": {"interval": 0.01}}
     result = simulate(scenario_from_dict(data, registry=registry), registry=registry)
     out = tmp_path_factory.mktemp("burial")

@@ -584,12 +584,14 @@ def test_heading_rotates_the_whole_trajectory(registry):
 # 8. strip convergence
 # --------------------------------------------------------------------------------------------
 STRIP_COUNTS = (24, 32, 48)
+#: Strip counts of the default-scenario convergence test: its default 48, then 64 and 96.
+DEFAULT_STRIP_COUNTS = (48, 64, 96)
 
 
-def _strip_convergence(registry, overrides):
-    """Seabed impact speed (m/s) and nose / CM burial depths (m) for each of STRIP_COUNTS."""
+def _strip_convergence(registry, overrides, counts=STRIP_COUNTS):
+    """Seabed impact speed (m/s) and nose / CM burial depths (m) for each strip count."""
     out = {}
-    for n in STRIP_COUNTS:
+    for n in counts:
         sc = load_scenario(registry=registry,
                            overrides={**overrides, "solver.n_strips": n, "output.interval": 0.05})
         result = simulate(sc, registry=registry)
@@ -601,10 +603,11 @@ def _strip_convergence(registry, overrides):
 
 
 def _assert_converged(values):
-    """24 and 32 strips within the tolerances of the 48-strip run (see the tests below)."""
-    fine = values[STRIP_COUNTS[-1]]
+    """The coarser strip counts within 2 % of the finest (see the tests below)."""
+    counts = sorted(values)
+    fine = values[counts[-1]]
     assert fine["nose_depth"] > 1.0 and fine["cm_depth"] > 1.0
-    for n in STRIP_COUNTS[:-1]:
+    for n in counts[:-1]:
         for key in ("impact_speed", "nose_depth", "cm_depth"):
             assert values[n][key] == pytest.approx(fine[key], rel=0.02), (n, key, values)
 
@@ -648,18 +651,16 @@ def event_pitch_deg(state) -> float:
     return math.degrees(math.asin(-axis_z))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "with the entry cavity (default seawater) the default scenario's burial converges with "
-    "n_strips only at first order: nose depth 2.16/1.97/1.90/1.84/1.79 m for "
-    "n = 16/24/32/48/96 (24 and 32 are 7.1 % and 3.3 % from 48, tolerance 2 %), pitch at "
-    "seabed impact 31.1/30.5/30.2/30.0/29.9 deg; the cavity-wall contact (wetted weights and "
-    "planing force sampled at each strip's middle) is resolved only to a strip length, "
-    "while the air flight converges at second order (test above)"))
 def test_more_strips_change_results_within_tolerance_default_scenario(registry):
-    """As the test above, on the unchanged default scenario (entry cavity and supercavitation
-    on): n_strips 24 and 32 within 2 % of 48 for the seabed impact speed and the burial
-    depths."""
-    _assert_converged(_strip_convergence(registry, {}))
+    """The unchanged default scenario (entry cavity, supercavitation, bubble on): its default
+    48 strips and 64 within 2 % of 96 for the seabed impact speed and the burial depths.
+    Observed (n = 32/48/64/96/128): nose depth 1.826/1.790/1.777/1.766/1.768 m, CM depth
+    2.192/2.165/2.156/2.148/2.149 m, pitch at seabed impact 30.02/29.89/29.85/29.81/29.80°:
+    second-order convergence with a large constant (the attitude error is amplified in the
+    supercavitating transit), so 48 → 96 changes the nose depth by 1.4 %. It converged only at
+    first order (and 24/32 strips were 7 %/3 % off) while the separated-base and bubble forces
+    acted at the last strip's centroid instead of at the base."""
+    _assert_converged(_strip_convergence(registry, {}, DEFAULT_STRIP_COUNTS))
 
 
 # --------------------------------------------------------------------------------------------

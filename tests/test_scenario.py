@@ -131,7 +131,7 @@ def test_defaults_fill_every_optional_table(registry):
     assert s.environment.gravity == 9.80665  # CGPM 1901 standard gravity
     assert s.water.params == {"temperature": 15.0, "salinity": 35.0}
     assert s.sediment.params["layers"] == (0.0,)
-    assert s.solver == sc.SolverSettings(rtol=1e-5, atol=1e-8, n_strips=32, max_time=120.0,
+    assert s.solver == sc.SolverSettings(rtol=1e-5, atol=1e-8, n_strips=48, max_time=120.0,
                                          max_step=1.0, rest_speed=0.01)
     assert s.output == sc.OutputSettings(interval=0.002, plots=True, silhouettes=10)
 
