@@ -780,3 +780,26 @@ def test_cavity_regime_figure_is_left_out_without_a_water_entry(registry, tmp_pa
     assert result.event("water_entry") is None
     written = plots.save_all(result, tmp_path)
     assert "cavity_regime.png" not in {p.name for p in written}
+
+
+def test_entry_speed_is_relative_to_the_current_in_use(registry):
+    """A current changed during the run (the FMU's current.* inputs call
+    ``Simulation.set_environment``) is the one the water model measures the entry speed
+    against: a vertical drop entering at 10 m/s into a 3 m/s horizontal current set during the
+    fall has an axial entry speed of 10 m/s (the axis is vertical, the current horizontal), and
+    the model's current is the new one, not the scenario's still water."""
+    sc = scenario_from_tables(registry, body={"preset": "mine-cylinder"},
+                              release={"altitude": 2.0, "speed": 5.0, "flight_path_deg": 90.0,
+                                       "pitch_deg": 90.0},
+                              environment={"water_depth": 30.0},
+                              water={"model": "seawater"}, solver={"max_time": 3.0})
+    sim = Simulation(sc, registry=registry, record=False)
+    sim.advance_to(0.1)
+    sim.set_environment(current=[3.0, 0.0, 0.0])
+    water = sim.dynamics.media[1]
+    assert water.environment_current() == (3.0, 0.0, 0.0)
+    while "water_entry" not in sim.fired:
+        sim.advance_to(sim.t + 0.05)
+    _, state = sim.fired["water_entry"]
+    expected = float(-state[5])  # the axis points down: axial speed = the sinking speed
+    assert water.entry_speed == pytest.approx(expected, rel=1e-9)
