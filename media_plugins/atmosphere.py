@@ -1,7 +1,7 @@
 """``standard-atmosphere``: air of the US Standard Atmosphere 1976 with fluid strip loads.
 
-Density, temperature and speed of sound vary with height above the sea surface; viscosity
-follows Sutherland's law. Loads are those of :mod:`media_plugins.fluid_loads`.
+Density, temperature, speed of sound and viscosity (Sutherland's law at the local
+temperature) vary with height above the sea surface. Loads are those of :mod:`media_plugins.fluid_loads`.
 """
 
 from __future__ import annotations
@@ -85,6 +85,8 @@ _LAPSE = ATMOSPHERE.value("lapse_rate_troposphere")
 _H_TROP = ATMOSPHERE.value("tropopause_height")
 _TOP = ATMOSPHERE.value("stratosphere_top")
 _EXPONENT = _G0 / (_R * _LAPSE)
+_SUTHERLAND_BETA = ATMOSPHERE.value("sutherland_beta")
+_SUTHERLAND_S = ATMOSPHERE.value("sutherland_s")
 
 
 class StandardAtmosphere(Medium):
@@ -107,9 +109,6 @@ class StandardAtmosphere(Medium):
         self.loads = FluidLoadModel(self.body, self.strips)
         self.added_mass_coefficients = lamb_added_mass_coefficients(
             self.body.length, self.body.diameter)
-        t, _, _ = atmosphere_state(0.0, self.params["sea_level_temperature"],
-                                   self.params["sea_level_pressure"])
-        self.viscosity = float(sutherland_viscosity(t))
 
     def density(self, depth):
         """Air density (kg/m³) at ``depth`` (m, negative = height above the sea surface).
@@ -126,11 +125,12 @@ class StandardAtmosphere(Medium):
         height = -float(k.depth[len(k.depth) // 2])
         temperature, rho = _scalar_state(height, self.params["sea_level_temperature"],
                                          self.params["sea_level_pressure"])
+        viscosity = _SUTHERLAND_BETA * temperature**1.5 / (temperature + _SUTHERLAND_S)
         mach = k.max_speed / math.sqrt(_GAMMA * _R * temperature)
         axial = axial_drag_mach_factor(mach)
         fins = fin_lift_slope_mach(self.body.fin_aspect_ratio, mach) / self.loads.fin_lift_slope \
             if self.loads.has_fins else 1.0
-        return self.loads.forces(k, rho, self.viscosity, axial_factor=axial, fin_factor=fins)
+        return self.loads.forces(k, rho, viscosity, axial_factor=axial, fin_factor=fins)
 
 
 @hookimpl

@@ -44,6 +44,10 @@ SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 EVENT_TIME_RTOL = 1e-12
 #: Steps shorter than this multiple of the floating-point spacing of t mean the solver failed.
 MIN_STEP_ULPS = 10.0
+#: After repeated rejections of one step the shrink factor uses the error's observed order in
+#: the step size, not below this (1): a jump inside the step gives order ≈ 1 (Hairer et al.'s
+#: h^5 law would shrink by only 10–15 % per try there).
+MIN_OBSERVED_ORDER = 1.0
 #: Floor (1) on the previous step's error in the predictive controller's error ratio.
 PREDICTIVE_ERROR_FLOOR = 1e-4
 
@@ -259,6 +263,7 @@ class Simulation:
                 self._ti = self.max_time  # reached max_time within round-off
                 break
             rejected = False
+            last_try = None  # (h, err) of the previous rejected try of this step
             while True:
                 y_new, f_new, err, k = self._try_step(h)
                 if np.all(np.isfinite(y_new)) and err <= 1.0:
@@ -266,9 +271,17 @@ class Simulation:
                 rejected = True
                 self.nrejected += 1
                 if not np.all(np.isfinite(y_new)) or not math.isfinite(err):
-                    h *= MIN_FACTOR
+                    h_next = h * MIN_FACTOR
                 else:
-                    h *= max(MIN_FACTOR, SAFETY * err ** -0.2)
+                    exponent = 0.2
+                    if last_try is not None and last_try[1] > err:
+                        # the error fell more slowly than h^5 from the last try (a kink or a
+                        # jump of the right-hand side inside the step): use the observed order
+                        order = math.log(last_try[1] / err) / math.log(last_try[0] / h)
+                        exponent = 1.0 / min(max(order, MIN_OBSERVED_ORDER), 5.0)
+                    h_next = h * max(MIN_FACTOR, SAFETY * err ** -exponent)
+                last_try = (h, err)
+                h = h_next
                 if h <= MIN_STEP_ULPS * np.spacing(max(abs(self._ti), 1.0)):
                     self._check_finite(self._ti + h, y_new, "state")
                     raise NonFiniteStateError(
@@ -341,6 +354,15 @@ class Simulation:
         self._check_finite(self._ti, self._yi, "state")
         return True
 
+    def _strip_height(self, y) -> float:
+        """Smallest vertical extent (m) of a strip for state ``y``: the depth over which one
+        strip goes from dry to immersed (length × |axis_z| + diameter × horizontal part)."""
+        q0, q1, q2, q3 = y[6:10].tolist()
+        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        horizontal = math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
+        extent = self.strips.length * abs(axis_z) + 2.0 * self.strips.radius * horizontal
+        return float(extent.min())
+
     def _sync_integrator(self) -> None:
         """Restart the integrator from the reported state (after inputs or media change)."""
         self._ti, self._yi = self.t, np.array(self.y, dtype=float)
@@ -380,6 +402,11 @@ class Simulation:
                         changed = True
             if ev.name in INTERFACE_EVENTS:
                 self.dynamics.interfaces_reached[INTERFACE_EVENTS[ev.name]] = True
+                # the new medium's loads grow as the strips cross the interface: start with a
+                # step in which the body sinks by the height of one strip
+                sink = abs(float(ye[5]))
+                if sink > 0.0:
+                    self._h = min(self._h, self._strip_height(ye) / sink)
             self.fired[ev.name] = (te, ye)
             if self.record:
                 self._event_rows.append((ev.name, te, ye))

@@ -135,7 +135,33 @@ class NanBelowDepthWater(Medium):
         return forces, 0.0
 
 
-TEST_MEDIA = (ConstantDragWater, ConstantResistanceSediment, NanBelowDepthWater)
+class ForceStepWater(Medium):
+    """Zero-density water whose only load, a constant axial force ``force`` (N, shared by the
+    strips), switches on once the nose strip is deeper than ``step_depth``: a jump of the
+    right-hand side that no event announces (as a kink or a switch inside a plugin would)."""
+
+    name = "test-force-step"
+    kind = "water"
+    description = "test medium: a force that switches on below a depth"
+    parameters = (Parameter("step_depth", 3.0, "m", "depth of the switch"),
+                  Parameter("force", 1.0e4, "N", "axial force below it"))
+
+    def prepare(self) -> None:
+        self._zeros = np.zeros(self.strips.n)
+
+    def density(self, depth):
+        """Density (kg/m³): 0."""
+        return self._zeros
+
+    def strip_forces(self, k):
+        """The axial force (N) on every strip once the nose strip is below ``step_depth``."""
+        forces = np.zeros((self.strips.n, 3))
+        if k.depth[0] > self.params["step_depth"]:
+            forces[:, 0] = self.params["force"] / self.strips.n
+        return forces, 0.0
+
+
+TEST_MEDIA = (ConstantDragWater, ConstantResistanceSediment, NanBelowDepthWater, ForceStepWater)
 
 
 @pytest.fixture(scope="module")
@@ -496,6 +522,25 @@ def test_the_step_that_reaches_the_mudline_is_not_rejected(registry):
     assert speed == pytest.approx(math.sqrt(release_speed**2 + 2 * g * gap), rel=1e-12)
 
 
+def test_a_jump_inside_a_step_costs_few_rejections(registry):
+    """A force that switches on below 3 m without an event (``ForceStepWater``): the step
+    that meets it is rejected and retried with a shrink factor from the observed order of the
+    error in the step size (about 1 across a jump, not the h^5 of a smooth solution, which
+    shrinks the step by only 10–15 % per try there). The vertical fall of a mine through the
+    switch at default tolerances then costs 8 rejected tries (the h^5 law alone needed 13;
+    most of the 8 come from free fall, whose zero error estimate grows the step tenfold into
+    the switch each time). Bound: 9."""
+    sc = make_scenario(registry, body={"preset": "mine-cylinder"},
+                       release={"altitude": -1.0, "speed": 2.0, "flight_path_deg": 90.0},
+                       environment={"water_depth": 50.0},
+                       water={"model": ForceStepWater.name, "step_depth": 3.0, "force": 2.0e4},
+                       solver={"max_time": 1.5})
+    sim = Simulation(sc, registry=registry, record=False)
+    sim.advance_to(sc.solver.max_time)
+    assert sim.nrejected <= 9, sim.nrejected
+    assert np.all(np.isfinite(sim.y))
+
+
 @pytest.mark.parametrize("step", [0.02, 0.013])
 def test_advancing_in_communication_steps_is_the_same_integration(registry, step):
     """The FMU advances the engine one communication step at a time. The integrator's steps
@@ -654,10 +699,10 @@ def event_pitch_deg(state) -> float:
 def test_more_strips_change_results_within_tolerance_default_scenario(registry):
     """The unchanged default scenario (entry cavity, supercavitation, bubble on): its default
     48 strips and 64 within 2 % of 96 for the seabed impact speed and the burial depths.
-    Observed (n = 32/48/64/96/128): nose depth 1.826/1.790/1.777/1.766/1.768 m, CM depth
-    2.192/2.165/2.156/2.148/2.149 m, pitch at seabed impact 30.02/29.89/29.85/29.81/29.80°:
+    Observed (n = 32/48/64/96/128): nose depth 1.825/1.787/1.776/1.769/1.765 m, CM depth
+    2.192/2.164/2.155/2.150/2.147 m, pitch at seabed impact 30.02/29.89/29.85/29.82/29.80°:
     second-order convergence with a large constant (the attitude error is amplified in the
-    supercavitating transit), so 48 → 96 changes the nose depth by 1.4 %. It converged only at
+    supercavitating transit), so 48 → 96 changes the nose depth by 1.0 %. It converged only at
     first order (and 24/32 strips were 7 %/3 % off) while the separated-base and bubble forces
     acted at the last strip's centroid instead of at the base."""
     _assert_converged(_strip_convergence(registry, {}, DEFAULT_STRIP_COUNTS))

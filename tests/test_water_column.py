@@ -635,7 +635,7 @@ def test_air_drag_at_mach_1_05_is_the_g7_rise_over_low_mach(registry):
     loads = FluidLoadModel(body, strips)
     pressure_area = float(np.sum(loads.cda_nose_first))
     side_area = float(np.sum(strips.side_area))
-    mu = float(sutherland_viscosity(PHYSICAL_CONSTANTS.value("T_sea_level")))
+    mu = float(sutherland_viscosity(temperature))  # at the flight height (8.5 K colder)
     k1, _ = lamb_added_mass_coefficients(body.length, body.diameter)
     frontal_area = math.pi * body.diameter**2 / 4.0
 
@@ -803,3 +803,28 @@ def test_entry_speed_is_relative_to_the_current_in_use(registry):
     _, state = sim.fired["water_entry"]
     expected = float(-state[5])  # the axis points down: axial speed = the sinking speed
     assert water.entry_speed == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("height, temperature, pressure, density", [
+    (0.0, 288.15, 101325.0, 1.2250),
+    (11000.0, 216.65, 22632.06, 0.36392),
+    (20000.0, 216.65, 5474.89, 0.088035),
+])
+def test_standard_atmosphere_matches_the_us_1976_layer_base_values(height, temperature,
+                                                                   pressure, density):
+    """US Standard Atmosphere 1976 (NOAA/NASA/USAF, Table 4 and Part 1 tables): temperature,
+    pressure and density at the bases of its first layers (geopotential height 0, 11 and
+    20 km), which the troposphere and isothermal-layer laws must reproduce; to the tables'
+    5 significant digits."""
+    t, p, rho = (float(v) for v in atmosphere_state(height))
+    assert t == pytest.approx(temperature, rel=1e-9)
+    assert p == pytest.approx(pressure, rel=1e-5)
+    assert rho == pytest.approx(density, rel=5e-5)
+
+
+def test_air_viscosity_follows_the_local_temperature_us_1976():
+    """Sutherland's law of the US Standard Atmosphere 1976: 1.7894e-5 Pa s at sea level and
+    1.4216e-5 Pa s at 216.65 K (its tables, 5 digits); the air model takes it at the local
+    temperature, so a body at 11 km sees a 21 % lower viscosity than at sea level."""
+    assert float(sutherland_viscosity(288.15)) == pytest.approx(1.7894e-5, rel=5e-5)
+    assert float(sutherland_viscosity(216.65)) == pytest.approx(1.4216e-5, rel=5e-5)
