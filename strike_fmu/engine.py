@@ -247,7 +247,7 @@ class Simulation:
         if self._pending is not None:
             dense_data, y_new, f_new, first_event = self._pending
             if limit < first_event:  # still before the waiting step's first event
-                dense = self._dense(*dense_data)
+                dense = self._pending_dense(dense_data)
                 if self.record:
                     self._sample_grid(dense_data[0], limit, dense)
                 self.t, self.y = limit, dense(limit)
@@ -309,7 +309,7 @@ class Simulation:
             self.t, self.y = self._ti, self._yi
             return
         if self._pending is not None:
-            self.t, self.y = limit, self._dense(*self._pending[0])(limit)
+            self.t, self.y = limit, self._pending_dense(self._pending[0])(limit)
             return
         if self._ti > limit and self._dense_data is not None:
             self.t, self.y = limit, self._dense(*self._dense_data)(limit)
@@ -362,6 +362,13 @@ class Simulation:
         horizontal = math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
         extent = self.strips.length * abs(axis_z) + 2.0 * self.strips.radius * horizontal
         return float(extent.min())
+
+    def _pending_dense(self, dense_data):
+        """The dense output of the waiting step (built once per waiting step)."""
+        cached = getattr(self, "_pending_dense_cache", None)
+        if cached is None or cached[0] is not dense_data:
+            cached = self._pending_dense_cache = (dense_data, self._dense(*dense_data))
+        return cached[1]
 
     def _sync_integrator(self) -> None:
         """Restart the integrator from the reported state (after inputs or media change)."""

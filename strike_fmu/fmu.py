@@ -515,13 +515,14 @@ def output_values(sim, water_depth: float | None = None) -> dict[str, Any]:
     d = sim.dynamics
     depth = d.water_depth if water_depth is None else float(water_depth)
     y = np.asarray(sim.y, dtype=float)
+    state = y[:13].tolist()  # Python floats
     # body x (the axis) and body y in E-frame components: the first two columns of R(q)
-    q0, q1, q2, q3 = y[6:10].tolist()
+    q0, q1, q2, q3 = state[6:10]
     sq = 2.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
     axis = (1.0 - sq * (q2 * q2 + q3 * q3), sq * (q1 * q2 + q0 * q3), sq * (q1 * q3 - q0 * q2))
     body_y = (sq * (q1 * q2 - q0 * q3), 1.0 - sq * (q1 * q1 + q3 * q3), sq * (q2 * q3 + q0 * q1))
     axis_z = axis[2]
-    vx, vy = float(y[3]), float(y[4])
+    vx, vy = state[3], state[4]
     fallback = math.atan2(vy, vx) if math.hypot(vx, vy) > 1e-9 else sim.scenario.release.heading
     heading = heading_of_axis(axis, fallback)
     # roll: angle of the body y axis from the paper's horizontal j_M = k × i_M (heading normal)
@@ -530,30 +531,29 @@ def output_values(sim, water_depth: float | None = None) -> dict[str, Any]:
     k_m = (-axis[2] * j_m[1], axis[2] * j_m[0], axis[0] * j_m[1] - axis[1] * j_m[0])
     roll = math.atan2(body_y[0] * k_m[0] + body_y[1] * k_m[1] + body_y[2] * k_m[2],
                       body_y[0] * j_m[0] + body_y[1] * j_m[1])
-    pitch, heading, roll = [pitch_of_axis(axis)], [heading], [roll]
-    lowest = float(d.lowest_z(float(y[2]), axis_z))
+    z = state[2]
+    lowest = d.lowest_z(z, axis_z)
     medium = 2 if lowest < -depth else (1 if lowest < 0.0 else 0)
     if medium == 2:
         # Burial depends only on the height above the mudline: measure with the engine's
         # mudline after shifting the body by the change of depth.
-        burial = burial_measures(d, float(y[2]) + (depth - d.water_depth), axis_z)
+        burial = burial_measures(d, z + (depth - d.water_depth), axis_z)
+        nose_depth, percent_volume = float(burial["nose_depth"]), float(burial["percent_volume"])
     else:  # not touching the sediment: nothing buried
-        burial = {"nose_depth": -depth - (float(y[2]) + d.eta_nose * axis_z),
-                  "percent_volume": 0.0}
+        nose_depth, percent_volume = -depth - (z + d.eta_nose * axis_z), 0.0
     values = {
-        "body.position.x": y[0], "body.position.y": y[1], "body.position.z": y[2],
-        "body.velocity.u": y[3], "body.velocity.v": y[4], "body.velocity.w": y[5],
-        "body.pitch": pitch[0], "body.heading": heading[0], "body.roll": roll[0],
-        "body.angular_velocity.p": y[10], "body.angular_velocity.q": y[11],
-        "body.angular_velocity.r": y[12],
+        "body.position.x": state[0], "body.position.y": state[1], "body.position.z": z,
+        "body.velocity.u": state[3], "body.velocity.v": state[4], "body.velocity.w": state[5],
+        "body.pitch": pitch_of_axis(axis), "body.heading": heading, "body.roll": roll,
+        "body.angular_velocity.p": state[10], "body.angular_velocity.q": state[11],
+        "body.angular_velocity.r": state[12],
         "body.medium": medium,
         "body.at_rest": bool(sim.at_rest),
-        "burial.nose_depth": burial["nose_depth"],
-        "burial.percent_volume": burial["percent_volume"],
+        "burial.nose_depth": nose_depth,
+        "burial.percent_volume": percent_volume,
     }
     values.update(water_column_values(sim, y, lowest))
-    return {name: (float(v) if isinstance(v, (float, np.floating)) else v)
-            for name, v in values.items()}
+    return values
 
 
 #: Trajectory column ← FMU output of the water column.

@@ -316,14 +316,13 @@ def lever_preserving_weights(points, centroids) -> np.ndarray:
     if n == 1:
         weights[0, :] = 1.0
         return weights
-    increasing = centroids[::-1]
-    for i, x in enumerate(points):
-        # bracketing pair (j, j + 1) in nose-first order, clamped to the end pairs
-        k = int(np.clip(np.searchsorted(increasing, x) - 1, 0, n - 2))  # in increasing order
-        lo, hi = n - 1 - k, n - 2 - k  # indices of the centroids below and above x
-        a = (x - centroids[lo]) / (centroids[hi] - centroids[lo])
-        weights[lo, i] += 1.0 - a
-        weights[hi, i] += a
+    # bracketing pair of each point (in increasing order k, k + 1), clamped to the end pairs
+    k = np.clip(np.searchsorted(centroids[::-1], points) - 1, 0, n - 2)
+    lo, hi = n - 1 - k, n - 2 - k  # indices (nose first) of the centroids below and above
+    a = (points - centroids[lo]) / (centroids[hi] - centroids[lo])
+    columns = np.arange(points.size)
+    np.add.at(weights, (lo, columns), 1.0 - a)
+    np.add.at(weights, (hi, columns), a)
     return weights
 
 
