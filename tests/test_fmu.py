@@ -63,9 +63,9 @@ TIGHT = Tolerance(position=1e-3, velocity=0.05, pitch=2e-4, burial=5e-4)
 SAME_RUN = 1e-9
 #: Communication step (s) of the quicker runs.
 STEP = 0.05
-#: A time (s) in the water column of the default drop (water entry 10.21 s, impact 10.43 s).
+#: A time (s) in the water column of the default drop (water entry 10.21 s, impact 10.37 s).
 MID_DROP = 10.3
-#: A time (s) after the default drop has come to rest (10.91 s).
+#: A time (s) after the default drop has come to rest (10.86 s).
 AFTER_REST = 11.5
 
 BIN = Path(sys.executable).parent
@@ -304,7 +304,7 @@ def test_start_values_act_as_the_scenario_overrides(fmu_path, start_values, over
 
 
 def test_inputs_changed_before_impact_equal_a_run_with_them_from_the_start(built):
-    """The sediment and the seabed only act from the impact on (10.43 s): changing them at
+    """The sediment and the seabed only act from the impact on (10.37 s): changing them at
     10 s must give the direct run with those values from the start."""
     reference = simulate(load_scenario(overrides={"sediment.su0": 6000.0,
                                                   "environment.water_depth": 16.0,
