@@ -270,18 +270,9 @@ class Simulation:
                     break
                 rejected = True
                 self.nrejected += 1
-                if not np.all(np.isfinite(y_new)) or not math.isfinite(err):
-                    h_next = h * MIN_FACTOR
-                else:
-                    exponent = 0.2
-                    if last_try is not None and last_try[1] > err:
-                        # the error fell more slowly than h^5 from the last try (a kink or a
-                        # jump of the right-hand side inside the step): use the observed order
-                        order = math.log(last_try[1] / err) / math.log(last_try[0] / h)
-                        exponent = 1.0 / min(max(order, MIN_OBSERVED_ORDER), 5.0)
-                    h_next = h * max(MIN_FACTOR, SAFETY * err ** -exponent)
-                last_try = (h, err)
-                h = h_next
+                finite = bool(np.all(np.isfinite(y_new))) and math.isfinite(err)
+                retry = self._retry_step_size(h, err if finite else math.inf, last_try)
+                last_try, h = (h, err if finite else math.inf), retry
                 if h <= MIN_STEP_ULPS * np.spacing(max(abs(self._ti), 1.0)):
                     self._check_finite(self._ti + h, y_new, "state")
                     raise NonFiniteStateError(
@@ -290,19 +281,8 @@ class Simulation:
                         f"{np.array2string(self._yi, precision=6)}")
             self.nsteps += 1
             dense_data = (self._ti, h, self._yi, k)
-            factor = MAX_FACTOR if err == 0 else min(MAX_FACTOR, SAFETY * err ** -0.2)
-            if rejected:
-                factor = min(factor, 1.0)  # no growth right after a rejection (Hairer et al.)
-            if self._last_accepted is not None and err > 0:
-                # Gustafsson's (1994) predictive controller (Hairer & Wanner, Solving ODEs II,
-                # §IV.8, as in RADAU5): extrapolate the trend of the last two steps and take the
-                # smaller proposal, so a steadily growing error (a body slowing to rest in the
-                # soil, a bubble collapsing) does not cost a rejection every other step
-                h_prev, err_prev = self._last_accepted
-                trend = (h / h_prev) * (max(err_prev, PREDICTIVE_ERROR_FLOOR) / err) ** 0.2
-                factor = min(factor, max(MIN_FACTOR, SAFETY * err ** -0.2 * trend))
+            self._h = h * self._growth_factor(h, err, rejected)
             self._last_accepted = (h, err)
-            self._h = h * factor
             if not self._finish_step(dense_data, y_new, f_new, limit):
                 break  # its first event lies beyond t_end: the step waits (self._pending)
         if self.finished:  # a terminal event: the state is frozen at the event
@@ -320,6 +300,35 @@ class Simulation:
             self.stop_reason = "max_time"
             if self.record:
                 self._event_rows.append(("max_time", self.t, self.y.copy()))
+
+    @staticmethod
+    def _retry_step_size(h, err, last_try) -> float:
+        """Step size (s) to retry a step of size ``h`` (s) rejected with error ``err`` (1, inf
+        when the try was not finite); ``last_try`` is ``(h, err)`` of the try before it."""
+        if not math.isfinite(err):
+            return h * MIN_FACTOR
+        exponent = 0.2
+        if last_try is not None and math.isfinite(last_try[1]) and last_try[1] > err:
+            # the error fell more slowly than h^5 from the last try (a kink or a jump of the
+            # right-hand side inside the step): use the observed order
+            order = math.log(last_try[1] / err) / math.log(last_try[0] / h)
+            exponent = 1.0 / min(max(order, MIN_OBSERVED_ORDER), 5.0)
+        return h * max(MIN_FACTOR, SAFETY * err ** -exponent)
+
+    def _growth_factor(self, h, err, rejected) -> float:
+        """Factor (1) on the accepted step size ``h`` (s, error ``err``) for the next step."""
+        factor = MAX_FACTOR if err == 0 else min(MAX_FACTOR, SAFETY * err ** -0.2)
+        if rejected:
+            factor = min(factor, 1.0)  # no growth right after a rejection (Hairer et al.)
+        if self._last_accepted is not None and err > 0:
+            # Gustafsson's (1994) predictive controller (Hairer & Wanner, Solving ODEs II,
+            # §IV.8, as in RADAU5): extrapolate the trend of the last two steps and take the
+            # smaller proposal, so a steadily growing error (a body slowing to rest in the
+            # soil, a bubble collapsing) does not cost a rejection every other step
+            h_prev, err_prev = self._last_accepted
+            trend = (h / h_prev) * (max(err_prev, PREDICTIVE_ERROR_FLOOR) / err) ** 0.2
+            factor = min(factor, max(MIN_FACTOR, SAFETY * err ** -0.2 * trend))
+        return factor
 
     def _finish_step(self, dense_data, y_new, f_new, limit) -> bool:
         """Handle the events of an accepted step and commit it (False: it waits, see below).
