@@ -39,7 +39,7 @@ from fmpy.fmi2 import fmi2Discard  # noqa: E402
 from fmpy.simulation import instantiate_fmu  # noqa: E402
 
 from strike_fmu import fmu as interface  # noqa: E402
-from strike_fmu.engine import simulate  # noqa: E402
+from strike_fmu.engine import Simulation, simulate  # noqa: E402
 from strike_fmu.plugins import build_registry, reset_registry  # noqa: E402
 from strike_fmu.scenario import load_scenario  # noqa: E402
 
@@ -289,6 +289,28 @@ def test_reference_files_follow_the_cross_check_layout(fmu_path, built):
 def test_fmu_through_fmpy_matches_the_direct_run(fmu_path, direct_tight, step):
     result = run_fmpy(fmu_path, step, start_values={"solver.rtol": PARITY_RTOL})
     assert_parity(result, direct_tight, TIGHT)
+
+@pytest.mark.parametrize("step", [STEP, 0.013])
+def test_the_fmu_performs_the_direct_runs_integration(fmu_path, step):
+    """With unchanged inputs the FMU's integrator takes exactly the steps of the direct run (a
+    step whose first event lies beyond a communication point waits, it is not cut; the engine
+    test is in tests/test_dynamics.py): its outputs at every communication point equal the
+    engine advanced directly to those times, to round-off (1e-9 m, 1e-9 m/s), and the burial
+    at rest is the direct run's (1e-9 m)."""
+    result = run_fmpy(fmu_path, step)
+    sim = Simulation(load_scenario(), record=False)
+    for row in result[1:]:
+        sim.advance_to(float(row["time"]))
+        assert abs(row["body.position.z"] - sim.y[2]) <= 1e-9, row["time"]
+        assert abs(row["body.position.x"] - sim.y[0]) <= 1e-9, row["time"]
+        assert abs(row["body.velocity.w"] - sim.y[5]) <= 1e-9, row["time"]
+        if sim.finished:
+            break
+    assert sim.at_rest and bool(result["body.at_rest"][-1])
+    direct = simulate(load_scenario())
+    assert result["burial.nose_depth"][-1] == pytest.approx(
+        direct.summary["burial"]["nose_depth"], abs=1e-9)
+
 
 
 @pytest.mark.parametrize("start_values, overrides", [
