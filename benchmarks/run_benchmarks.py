@@ -32,15 +32,19 @@ def case(name, target_s):
     return register
 
 
-@case("default drop: integration (air → water → sediment, at rest)", 0.1)
-def default_integration():
-    scenario = load_scenario()
+def integrate(scenario):
+    """Wall time (s) of one whole integration of ``scenario`` and its solver statistics."""
     sim = Simulation(scenario)
     start = time.perf_counter()
     sim.advance_to(scenario.solver.max_time)
     elapsed = time.perf_counter() - start
     return elapsed, {"nfev": sim.dynamics.nfev, "nsteps": sim.nsteps, "nrejected": sim.nrejected,
                      "stop_reason": sim.stop_reason}
+
+
+@case("default drop: integration (air → water → sediment, at rest)", 0.1)
+def default_integration():
+    return integrate(load_scenario())
 
 
 @case("default drop: simulate() incl. trajectory table and summary", None)
@@ -59,13 +63,7 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 @case("MK-84 at 300 m/s, 60 deg: supercavitating entry to rest (examples/mk84_300ms_60deg.toml)",
       None)
 def supercavitating_entry():
-    scenario = load_scenario(EXAMPLES / "mk84_300ms_60deg.toml")
-    sim = Simulation(scenario)
-    start = time.perf_counter()
-    sim.advance_to(scenario.solver.max_time)
-    elapsed = time.perf_counter() - start
-    return elapsed, {"nfev": sim.dynamics.nfev, "nsteps": sim.nsteps, "nrejected": sim.nrejected,
-                     "stop_reason": sim.stop_reason}
+    return integrate(load_scenario(EXAMPLES / "mk84_300ms_60deg.toml"))
 
 
 #: Target: the FMU run through fmpy at its DefaultExperiment step takes at most this many times
