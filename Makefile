@@ -11,7 +11,7 @@ FMU    := $(FMU_OUT)/Strike35.fmu
 
 venv: $(STAMP)
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml examples/young_sediment/pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[fmu,ensemble,test]"
