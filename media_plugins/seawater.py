@@ -210,6 +210,8 @@ class Seawater(Medium):
         # cavitator: the nose; the cavity starts at the end of the nose
         self.nose_shape = body.nose_shape
         self.nose_radius = float(body.nose_radius)
+        # a flat face meets the water with its rim first (radius m; 0 for pointed noses)
+        self.face_radius = self.nose_radius if body.nose_shape == "flat" else 0.0
         self.nose_length = float(body.nose_length)
         self.cavitator_s = self.nose_length if self.nose_shape != "flat" else 0.0
         self.x_behind = s.s_mid - self.cavitator_s          # m behind the cavitator
@@ -247,6 +249,7 @@ class Seawater(Medium):
         self.t_entry = math.inf
         self.entry_speed = 0.0
         self.wetting_depth = 0.0
+        self.face_inclination = 0.0  # rad, of a flat face to the surface at entry
         self.t_seal = math.inf
         self.t_shed = math.inf
         self.t_collapse = math.inf
@@ -283,7 +286,7 @@ class Seawater(Medium):
             if t < self.t_entry:
                 return -1.0
             axis_z, _ = self._axis_and_axial_speed(y)
-            return -(y[2] + self.body.s_cm * axis_z)  # depth (m) of the nose tip
+            return self._nose_low_depth(-(y[2] + self.body.s_cm * axis_z), axis_z)
 
         def nose_wetted(t, y):
             if t < self.t_entry or not self.wetting_depth:
@@ -325,13 +328,17 @@ class Seawater(Medium):
         if name == "water_entry" and not math.isfinite(self.t_entry):
             self.t_entry = t
             axis_z, ua = self._axis_and_axial_speed(y)
-            if -(y[2] + self.body.s_cm * axis_z) >= -1e-9 * self.body.length:
-                self.t_contact = t  # the nose tip is the lowest point: slamming starts now
+            if self._nose_low_depth(-(y[2] + self.body.s_cm * axis_z), axis_z) \
+                    >= -1e-9 * self.body.length:
+                self.t_contact = t  # the nose is the lowest point: slamming starts now
+            if self.face_radius > 0.0:  # the flat face's angle to the surface (rad)
+                self.face_inclination = math.acos(min(max(-axis_z, self.sine_floor), 1.0))
             self.entry_speed = max(ua, 0.0)
             if self.entry_speed > 0.0:
                 self.wetting_depth = float(water_entry.full_wetting_penetration(
                     self.nose_shape, self.nose_radius, self.nose_length or None,
-                    self.params["entry_theory"], entry_speed=self.entry_speed))
+                    self.params["entry_theory"], entry_speed=self.entry_speed,
+                    inclination=self.face_inclination))
                 self.peak_impact_force = self._peak_impact_force()
                 threshold = WATER_COLUMN_MODEL.value("entry_cavity_threshold_speed")
                 if self.params["cavitation"] and self.entry_speed < threshold:
@@ -386,17 +393,23 @@ class Seawater(Medium):
         date e.g. from the FMU's ``current.*`` inputs), else the scenario's."""
         return tuple(getattr(self, "current", self.environment.current))
 
+    def _nose_low_depth(self, depth_tip: float, axis_z: float) -> float:
+        """Depth (m) of the nose's lowest point for the nose tip at ``depth_tip`` (m): the tip,
+        or for a flat face the lowest point of its rim."""
+        return depth_tip + self.face_radius * math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
+
     def _penetration(self, y) -> float:
-        """Penetration (m) of the nose tip along the axis below the sea surface."""
+        """Penetration (m) along the axis of the nose's lowest point below the sea surface."""
         axis_z, _ = self._axis_and_axial_speed(y)
-        depth_tip = -(y[2] + self.body.s_cm * axis_z)
-        return max(depth_tip, 0.0) / max(-axis_z, self.sine_floor)
+        depth = self._nose_low_depth(-(y[2] + self.body.s_cm * axis_z), axis_z)
+        return max(depth, 0.0) / max(-axis_z, self.sine_floor)
 
     def _peak_impact_force(self) -> float:
         h = np.linspace(0.0, self.wetting_depth, 201)
         slope = water_entry.entry_added_mass_slope(
             h, self.nose_shape, self.nose_radius, self.nose_length or None, self.rho,
-            self.params["entry_theory"], entry_speed=self.entry_speed)
+            self.params["entry_theory"], entry_speed=self.entry_speed,
+            inclination=self.face_inclination)
         return float(np.max(water_entry.slamming_force(slope, self.entry_speed)))
 
     # ------------------------------------------------------------------ regime
@@ -504,12 +517,13 @@ class Seawater(Medium):
             # the slamming force stays on, at its last value before full wetting (the left
             # limit) within the integrator step that crosses it: the event ends that step, so
             # the force's drop falls between steps, not inside one
-            depth_tip = k.nose_depth
-            h = min(max(depth_tip, 0.0) / max(-k.axis_z, self.sine_floor),
+            depth = self._nose_low_depth(k.nose_depth, k.axis_z)
+            h = min(max(depth, 0.0) / max(-k.axis_z, self.sine_floor),
                     math.nextafter(self.wetting_depth, 0.0))
             m_entry, slope_m = water_entry.entry_added_mass_and_slope(
                 h, self.nose_shape, self.nose_radius, self.nose_length or None, self.rho,
-                self.params["entry_theory"], entry_speed=self.entry_speed)
+                self.params["entry_theory"], entry_speed=self.entry_speed,
+                inclination=self.face_inclination)
             self._m_entry = float(m_entry)
             forces[0, 0] -= float(slope_m) * ua * ua
         if self.state_names and bubble_r > 0.0 and self.phase(k.t) == "sealed":

@@ -30,6 +30,14 @@ Wetted radius by nose shape (``penetration`` = ``h``, nose radius ``R``, nose le
   :func:`flat_nose_wetting_depth`, chosen so that the peak of ``V² dm_a/dh`` equals the
   water-hammer force ``ρ c_w V π R²``. The impulse (and so the velocity after impact,
   :func:`flat_nose_impact_speed`) does not depend on the ramp.
+- ``flat`` face inclined by β to the free surface (the body axis β from the vertical): the face
+  is wetted from its lowest edge; the wetted part is the circular segment of height
+  ``s = k d / sin β`` (``d`` the depth of the lowest edge, ``k`` 1 von Kármán, π/2 Wagner's
+  wedge pile-up), taken as a disk of the same area, ``c = √(A(s)/π)``; with the penetration
+  ``h = d / cos β`` along the axis, ``s = k h / tan β``. The wetted radius is the smaller of this
+  and the water-hammer ramp (whichever wets the face more slowly governs): for β → 0 the ramp,
+  for a steep face the geometry, which spreads the same impulse over the face's height and so
+  lowers the peak force by orders of magnitude.
 
 The wetted radius is capped at the nose radius ``R``.
 """
@@ -82,6 +90,17 @@ ENTRY_COEFFICIENTS = CoefficientTable(
             "Appl. Math. 4:379; Scolan & Korobkin 2001, J. Fluid Mech. 440:293", "textbook",
             "factor on the geometric wetted radius of a cone, c = (4/π) h / tan β"),
         Coefficient(
+            "inclined_face_pileup_von_karman", 1.0, "1", "von Kármán 1929, NACA TN 321",
+            "textbook",
+            "factor on the geometric wetted length of an inclined flat face, s = d / sin β "
+            "from its lowest edge (d: depth of that edge, β: face inclination)"),
+        Coefficient(
+            "inclined_face_pileup_wagner", math.pi / 2.0, "1",
+            "Wagner 1932, ZAMM 12:193 (2-D wedge of deadrise β: wetted half-width "
+            "(π/2) h / tan β)", "estimated",
+            "the 2-D wedge pile-up factor applied to the wetted length of an inclined flat face "
+            "(a one-sided wedge across its steepest line); an estimate for the 3-D face"),
+        Coefficient(
             "flat_nose_ramp_factor", 4.0 / math.pi, "1",
             "derived here (see flat_nose_wetting_depth) from the water-hammer pressure ρ c_w V",
             "estimated",
@@ -99,6 +118,8 @@ _SPHERE_FACTOR = {"wagner": _T.value("sphere_pileup_wagner"),
                   "von_karman": _T.value("sphere_pileup_von_karman")}
 _CONE_FACTOR = {"wagner": _T.value("cone_pileup_wagner"),
                 "von_karman": _T.value("cone_pileup_von_karman")}
+_INCLINED_FACTOR = {"wagner": _T.value("inclined_face_pileup_wagner"),
+                    "von_karman": _T.value("inclined_face_pileup_von_karman")}
 
 # Gauss–Legendre rule on [0, π/2] for the axisymmetric Wagner condition (smooth integrand for
 # c < R; 48 points integrate it to ~1e-12 relative, far below the theory's own accuracy).
@@ -219,8 +240,42 @@ def flat_nose_wetting_depth(radius, entry_speed, sound_speed=WATER_SOUND_SPEED):
         / sound_speed
 
 
+def _inclination(value) -> float:
+    if not isinstance(value, (int, float, np.integer, np.floating)) or isinstance(value, bool) \
+            or not 0.0 <= value < 0.5 * math.pi:
+        raise ValueError(f"inclination = {value!r} is not allowed: must be a number in "
+                         f"[0, π/2) rad (the face's angle to the free surface)")
+    return float(value)
+
+
+def inclined_face_wetted_radius(penetration, radius, inclination, theory="wagner"):
+    """Equal-area wetted radius c (m) and dc/dh (1) of a flat face inclined by ``inclination``.
+
+    ``penetration`` h (m): of the face's lowest edge, along the body axis; ``radius`` R (m);
+    ``inclination`` β (rad, > 0) between the face and the free surface. The wetted segment has
+    height ``s = k h / tan β`` (≤ 2R) and area ``A = R² acos(1 − s/R) − (R − s) √(2Rs − s²)``;
+    ``c = √(A/π)``, ``dc/dh = (dA/ds)(ds/dh) / (2π c)`` with ``dA/ds = 2 √(2Rs − s²)`` (the
+    chord). See the module docstring.
+    """
+    _check_shape("flat", theory)
+    R = _positive("radius", radius, "m")
+    beta = _inclination(inclination)
+    if beta == 0.0:
+        raise ValueError("inclination = 0 is not allowed here: a face parallel to the surface "
+                         "wets at once (use the water-hammer ramp)")
+    rate = _INCLINED_FACTOR[theory] / math.tan(beta)  # ds/dh
+    h = np.maximum(np.asarray(penetration, dtype=float), 0.0)
+    s = np.minimum(rate * h, 2.0 * R)
+    chord = 2.0 * np.sqrt(np.maximum(2.0 * R * s - s * s, 0.0))
+    area = R * R * np.arccos(np.clip(1.0 - s / R, -1.0, 1.0)) - (R - s) * 0.5 * chord
+    c = np.sqrt(np.maximum(area, 0.0) / math.pi)
+    growing = (s < 2.0 * R) & (c > 0.0)
+    slope = np.where(growing, chord * rate / (2.0 * math.pi * np.where(c > 0.0, c, 1.0)), 0.0)
+    return c, slope
+
+
 def _radius_slope_area_rate(penetration, nose_shape, nose_radius, nose_length, theory,
-                            entry_speed):
+                            entry_speed, inclination=0.0):
     """Wetted radius c (m), dc/dh (1) and c² dc/dh (m²) at ``penetration`` (m)."""
     _check_shape(nose_shape, theory)
     R = _positive("nose_radius", nose_radius, "m")
@@ -233,6 +288,11 @@ def _radius_slope_area_rate(penetration, nose_shape, nose_radius, nose_length, t
         wet = h < h_w
         c = np.where(wet, R * h / h_w, R)
         slope = np.where(wet, R / h_w, 0.0)
+        if _inclination(inclination) > 0.0:
+            c_face, slope_face = inclined_face_wetted_radius(h, R, inclination, theory)
+            slower = c_face < c  # the slower of the two wetting laws governs
+            c = np.where(slower, c_face, c)
+            slope = np.where(slower, slope_face, slope)
         return c, slope, c * c * slope
     if nose_shape == "hemisphere":
         k = _SPHERE_FACTOR[theory] ** 2 * 2.0  # c² = k R h
@@ -269,7 +329,7 @@ def _radius_slope_area_rate(penetration, nose_shape, nose_radius, nose_length, t
 
 
 def wetted_radius(penetration, nose_shape, nose_radius, nose_length=None, theory="wagner",
-                  entry_speed=None):
+                  entry_speed=None, inclination=0.0):
     """Radius c (m) of the wetted disk when the nose tip is ``penetration`` below the surface.
 
     Parameters
@@ -288,6 +348,10 @@ def wetted_radius(penetration, nose_shape, nose_radius, nose_length=None, theory
         Ignored for ``flat``.
     entry_speed : float, optional
         Axial entry speed V (m/s); required for ``flat`` (sets the wetting depth).
+    inclination : float
+        ``flat`` only: angle β (rad, 0 ≤ β < π/2) between the face and the free surface, i.e.
+        of the body axis from the vertical; ``penetration`` is then that of the face's lowest
+        edge (see the module docstring).
 
     Returns
     -------
@@ -295,35 +359,42 @@ def wetted_radius(penetration, nose_shape, nose_radius, nose_length=None, theory
         Wetted radius c (m), same shape as ``penetration``.
     """
     c, _, _ = _radius_slope_area_rate(penetration, nose_shape, nose_radius, nose_length, theory,
-                                      entry_speed)
+                                      entry_speed, inclination)
     return c
 
 
 def wetted_radius_slope(penetration, nose_shape, nose_radius, nose_length=None, theory="wagner",
-                        entry_speed=None):
+                        entry_speed=None, inclination=0.0):
     """dc/dh (1): rate of growth of the wetted radius with penetration; 0 once fully wetted.
 
     Same parameters as :func:`wetted_radius`. Infinite at h = 0 for a hemisphere (c ∝ √h).
     """
     _, slope, _ = _radius_slope_area_rate(penetration, nose_shape, nose_radius, nose_length,
-                                          theory, entry_speed)
+                                          theory, entry_speed, inclination)
     return slope
 
 
 def full_wetting_penetration(nose_shape, nose_radius, nose_length=None, theory="wagner",
-                             entry_speed=None) -> float:
+                             entry_speed=None, inclination=0.0) -> float:
     """Penetration (m) at which the wetted radius reaches the nose radius (end of slamming).
 
     Same parameters as :func:`wetted_radius`. Hemisphere: R/2 (von Kármán), R/3 (Wagner);
     cone: L_n (von Kármán), (π/4) L_n (Wagner); ogive: L_n (von Kármán), from the Wagner
-    condition (Wagner); flat: :func:`flat_nose_wetting_depth`.
+    condition (Wagner); flat: :func:`flat_nose_wetting_depth`, or for a face inclined by β
+    the larger of that and ``2 R tan β / k`` (the lowest edge's penetration at which the
+    wetted segment covers the face).
     """
     _check_shape(nose_shape, theory)
     R = _positive("nose_radius", nose_radius, "m")
     if nose_shape == "flat":
         if entry_speed is None:
             raise ValueError("entry_speed = None is not allowed for nose_shape = 'flat'")
-        return float(flat_nose_wetting_depth(R, _positive("entry_speed", entry_speed, "m/s")))
+        ramp = float(flat_nose_wetting_depth(R, _positive("entry_speed", entry_speed, "m/s")))
+        beta = _inclination(inclination)
+        if beta == 0.0:
+            return ramp
+        # the face is wet when its segment reaches s = 2R: h = 2R tan β / k
+        return max(ramp, 2.0 * R * math.tan(beta) / _INCLINED_FACTOR[theory])
     if nose_shape == "hemisphere":
         return R / (2.0 * _SPHERE_FACTOR[theory] ** 2)
     L = _positive("nose_length", nose_length, "m")
@@ -349,26 +420,27 @@ def entry_added_mass(c, rho):
 
 
 def entry_added_mass_and_slope(penetration, nose_shape, nose_radius, nose_length, rho,
-                               theory="wagner", entry_speed=None):
+                               theory="wagner", entry_speed=None, inclination=0.0):
     """:func:`entry_added_mass` (kg) at the wetted radius and :func:`entry_added_mass_slope`
     (kg/m) at ``penetration`` (m), from one evaluation of the wetted radius.
 
     Parameters as :func:`entry_added_mass_slope`.
     """
     c, _, area_rate = _radius_slope_area_rate(penetration, nose_shape, nose_radius, nose_length,
-                                              theory, entry_speed)
+                                              theory, entry_speed, inclination)
     return entry_added_mass(c, rho), 3.0 * _ADDED_MASS_K * np.asarray(rho) * area_rate
 
 
 def entry_added_mass_slope(penetration, nose_shape, nose_radius, nose_length, rho,
-                           theory="wagner", entry_speed=None):
+                           theory="wagner", entry_speed=None, inclination=0.0):
     """dm_a/dh (kg/m): derivative of :func:`entry_added_mass` with respect to penetration.
 
     ``dm_a/dh = 4 ρ c² dc/dh`` analytically for each nose shape (0 once c reaches the nose
-    radius). Parameters as :func:`wetted_radius`, plus ``rho`` the water density (kg/m³).
+    radius). Parameters as :func:`wetted_radius` (``inclination`` included), plus ``rho`` the
+    water density (kg/m³).
     """
     _, _, area_rate = _radius_slope_area_rate(penetration, nose_shape, nose_radius, nose_length,
-                                              theory, entry_speed)
+                                              theory, entry_speed, inclination)
     return 3.0 * _ADDED_MASS_K * np.asarray(rho) * area_rate
 
 

@@ -613,6 +613,34 @@ def test_slamming_starts_at_nose_contact_before_the_nose_is_wetted(examples, nam
     assert event_time(result, "water_entry") <= start <= event_time(result, "nose_wetted")
 
 
+def test_an_oblique_flat_face_is_wetted_from_its_rim(examples):
+    """The mine of examples/mine_from_ship.toml enters with its flat face inclined (axis 61° from
+    the vertical, 29° below the horizontal): the rim touches first, so slamming starts at
+    ``water_entry`` itself, and the face wets over its height (media_plugins.water_entry,
+    inclined face). The peak impact force over the water-hammer bound is then that of the
+    inclined-face law at the entry speed and inclination (both forces scale with the density;
+    1e-6 for the 201-point search of the peak), below 0.1 %: a face meeting the water all at
+    once reached the bound (1.0 MN)."""
+    result = examples["mine_from_ship"]
+    column = result.summary["water_column"]
+    entry = result.event("water_entry")
+    assert column["slamming_start_time"] == pytest.approx(entry.time, abs=1e-12)
+    radius = result.scenario.body.nose_radius
+    beta = 0.5 * math.pi - math.radians(entry.values["pitch_deg"])  # face to the surface
+    speed = column["entry_speed_axial"]
+    full = water_entry.full_wetting_penetration("flat", radius, None, "wagner",
+                                                entry_speed=speed, inclination=beta)
+    h = np.linspace(0.0, full, 201)
+    unit_density = 1.0  # kg/m³: the ratio below does not depend on it
+    slope = water_entry.entry_added_mass_slope(h, "flat", radius, None, unit_density, "wagner",
+                                               entry_speed=speed, inclination=beta)
+    expected = float(np.max(slope)) * speed**2 / float(
+        water_entry.water_hammer_force_bound(unit_density, speed, radius))
+    ratio = column["peak_impact_force"] / column["water_hammer_force_bound"]
+    assert ratio == pytest.approx(expected, rel=1e-6)
+    assert ratio < 1e-3
+
+
 # --------------------------------------------------------------------------------------------
 # 6. Mach-dependent air drag
 # --------------------------------------------------------------------------------------------

@@ -537,3 +537,75 @@ def test_lever_preserving_weights_keep_the_sum_and_the_moment_of_each_load():
     assert nonzero.max() <= 2
     rows = [np.flatnonzero(np.abs(col) > 1e-15) for col in weights.T]
     assert all(r.size < 2 or r[1] - r[0] == 1 for r in rows)
+
+
+# --------------------------------------------------------------------------------------------
+# inclined flat face
+# --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("theory", ["wagner", "von_karman"])
+@pytest.mark.parametrize("inclination_deg", [5.0, 30.0, 61.0])
+def test_inclined_flat_face_wets_from_its_lowest_edge(theory, inclination_deg):
+    """A flat face inclined by β: the wetted segment of height s = k h / tan β (k = π/2 Wagner's
+    wedge, 1 von Kármán) as a disk of equal area. Half the face (s = R, area π R²/2) gives
+    c = R/√2; the whole face (h = 2 R tan β / k, full_wetting_penetration) gives c = R and the
+    full added mass (4/3) ρ R³, whatever β: the impulse of the impact does not depend on the
+    inclination, only how it is spread."""
+    R, V = 0.265, 3.0
+    beta = math.radians(inclination_deg)
+    k = math.pi / 2 if theory == "wagner" else 1.0
+    half = R * math.tan(beta) / k
+    c = float(water_entry.wetted_radius(half, "flat", R, theory=theory, entry_speed=V,
+                                        inclination=beta))
+    ramp_full = float(water_entry.flat_nose_wetting_depth(R, V))
+    if half > ramp_full:  # the geometry, not the water-hammer ramp, governs there
+        assert c == pytest.approx(R / math.sqrt(2.0), rel=1e-12)
+    full = water_entry.full_wetting_penetration("flat", R, None, theory, entry_speed=V,
+                                                inclination=beta)
+    assert full == pytest.approx(max(2.0 * R * math.tan(beta) / k, ramp_full), rel=1e-12)
+    mass, _ = water_entry.entry_added_mass_and_slope(full * (1 + 1e-9), "flat", R, None, RHO_SEA,
+                                                     theory, entry_speed=V, inclination=beta)
+    assert float(mass) == pytest.approx(4.0 / 3.0 * RHO_SEA * R**3, rel=1e-12)
+
+
+@pytest.mark.parametrize("inclination_deg", [3.0, 30.0, 61.0])
+def test_inclined_face_added_mass_slope_is_the_derivative_of_the_added_mass(inclination_deg):
+    """dm_a/dh of the inclined face = d/dh of (4/3) ρ c(h)³ (central differences, 1e-6 rel)."""
+    R, V, beta = 0.265, 3.0, math.radians(inclination_deg)
+    full = water_entry.full_wetting_penetration("flat", R, None, "wagner", entry_speed=V,
+                                                inclination=beta)
+    h = np.linspace(0.03, 0.97, 25) * full
+    step = 1e-8 * full
+
+    def m_a(hh):
+        return water_entry.entry_added_mass(water_entry.wetted_radius(
+            hh, "flat", R, theory="wagner", entry_speed=V, inclination=beta), RHO_SEA)
+
+    numeric = (m_a(h + step) - m_a(h - step)) / (2 * step)
+    analytic = water_entry.entry_added_mass_slope(h, "flat", R, None, RHO_SEA, "wagner",
+                                                  entry_speed=V, inclination=beta)
+    kinks = np.abs(analytic - numeric) > 1e-6 * np.abs(analytic).max()
+    assert kinks.sum() <= 1  # at most the sample nearest the switch from ramp to geometry
+    np.testing.assert_allclose(analytic[~kinks], numeric[~kinks], rtol=1e-6)
+
+
+def test_inclined_face_peak_force_falls_with_inclination_below_the_water_hammer_bound():
+    """The same impulse spread over the face's height: the peak of V² dm_a/dh falls as the face
+    steepens, never exceeds the water-hammer force ρ c_w V π R², equals it for β → 0 (the ramp
+    governs) and, for the mine of examples/mine_from_ship.toml (R = 0.265 m, 3 m/s, β = 61°), is
+    below 0.1 % of it."""
+    R, V = 0.265, 3.0
+    bound = float(water_entry.water_hammer_force_bound(RHO_SEA, V, R))
+    peaks = []
+    for deg in (0.0, 0.001, 1.0, 10.0, 30.0, 61.0):
+        beta = math.radians(deg)
+        full = water_entry.full_wetting_penetration("flat", R, None, "wagner", entry_speed=V,
+                                                    inclination=beta)
+        h = np.linspace(0.0, full, 4001)[:-1]
+        slope = water_entry.entry_added_mass_slope(h, "flat", R, None, RHO_SEA, "wagner",
+                                                   entry_speed=V, inclination=beta)
+        peaks.append(float(np.max(water_entry.slamming_force(slope, V))))
+    assert peaks[0] == pytest.approx(bound, rel=1e-3)
+    assert peaks[1] == pytest.approx(peaks[0], rel=1e-9)
+    assert all(a >= b for a, b in zip(peaks, peaks[1:]))
+    assert max(peaks) <= bound * (1 + 1e-9)
+    assert peaks[-1] < 1e-3 * bound
