@@ -7,9 +7,10 @@ temperature and salinity. The physics per regime (physics brief §3–5, seed §
    mass of the wetted disk m_a = (4/3) ρ c³ (von Kármán / Wagner, by nose shape) joins the axial
    added mass and the slamming force (dm_a/dh) u_a² acts on the nose, so that (m + m_a) u_a is
    conserved through the impact (a flat nose loses speed as V₁ = V₀ m/(m + m_a)); a flat face is
-   wetted over the acoustic depth that bounds the force by the water-hammer value. The impact is
-   axisymmetric along the body axis, the penetration measured along the axis (oblique entry:
-   vertical depth / sin of the axis angle). The entry added mass is shed into the splash once the
+   wetted over the acoustic depth that bounds the force by the water-hammer value or, inclined
+   to the surface, from its rim over its height (whichever is slower). The impact acts along the
+   body axis, the penetration measured along the axis (oblique entry: vertical depth / sin of
+   the axis angle). The entry added mass is shed into the splash once the
    nose is wetted (event ``nose_wetted``).
 2. **Cavity** (:mod:`media_plugins.cavity`): behind the nose (the cavitator) a cavity of the
    selected shape (Garabedian, Logvinovich eq. 10, Dare eq. 12, eq. 14 length) at the cavitation
@@ -310,7 +311,8 @@ class Seawater(Medium):
             return bubble_rate(t, y) if t > self.t_collapse else 0.0
 
         out = [Event("nose_contact", nose_contact, direction=+1, restart=True,
-                     description="the nose tip reaches the sea surface; slamming starts"),
+                     description="the nose (a flat face: its rim) reaches the sea surface; "
+                                 "slamming starts"),
                Event("nose_wetted", nose_wetted, direction=+1, restart=True,
                      description="the nose is fully wetted; the entry added mass is shed")]
         if self.params["cavitation"]:

@@ -603,9 +603,9 @@ def test_bomex_high_speed_shot_is_fully_wetted_at_the_tank_floor(examples):
 
 @pytest.mark.parametrize("name", ["mk84_300ms_60deg", "bomex_high_speed"])
 def test_slamming_starts_at_nose_contact_before_the_nose_is_wetted(examples, name):
-    """Slamming starts when the nose tip reaches the sea surface (summary
+    """Slamming starts when the nose tip (a flat face: its rim) reaches the sea surface (summary
     ``water_column.slamming_start_time``: the ``nose_contact`` event, or ``water_entry`` itself
-    when the nose tip is the body's lowest point), at or after ``water_entry`` and before
+    when the nose is the body's lowest point), at or after ``water_entry`` and before
     ``nose_wetted``; only then is the integrator's step limited to resolve the pulse."""
     result = examples[name]
     start = result.summary["water_column"]["slamming_start_time"]
