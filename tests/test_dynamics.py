@@ -111,14 +111,10 @@ class ConstantResistanceSediment(Medium):
         return forces, 0.0
 
 
-class NanBelowDepthWater(Medium):
-    """Load-free, zero-density water whose forces turn NaN once an immersed strip is deeper
-    than ``nan_depth`` (a broken plugin)."""
+class ZeroDensityWater(Medium):
+    """Base of the test waters below: zero density (no buoyancy, no added mass)."""
 
-    name = "test-nan-below-depth"
     kind = "water"
-    description = "test medium: NaN forces below a depth"
-    parameters = (Parameter("nan_depth", 3.0, "m", "depth below which the forces are NaN"),)
 
     def prepare(self) -> None:
         self._zeros = np.zeros(self.strips.n)
@@ -126,6 +122,15 @@ class NanBelowDepthWater(Medium):
     def density(self, depth):
         """Density (kg/m³): 0."""
         return self._zeros
+
+
+class NanBelowDepthWater(ZeroDensityWater):
+    """Load-free, zero-density water whose forces turn NaN once an immersed strip is deeper
+    than ``nan_depth`` (a broken plugin)."""
+
+    name = "test-nan-below-depth"
+    description = "test medium: NaN forces below a depth"
+    parameters = (Parameter("nan_depth", 3.0, "m", "depth below which the forces are NaN"),)
 
     def strip_forces(self, k):
         """Zero forces (N), or NaN when an immersed strip is below ``nan_depth``."""
@@ -135,23 +140,15 @@ class NanBelowDepthWater(Medium):
         return forces, 0.0
 
 
-class ForceStepWater(Medium):
+class ForceStepWater(ZeroDensityWater):
     """Zero-density water whose only load, a constant axial force ``force`` (N, shared by the
     strips), switches on once the nose strip is deeper than ``step_depth``: a jump of the
     right-hand side that no event announces (as a kink or a switch inside a plugin would)."""
 
     name = "test-force-step"
-    kind = "water"
     description = "test medium: a force that switches on below a depth"
     parameters = (Parameter("step_depth", 3.0, "m", "depth of the switch"),
                   Parameter("force", 1.0e4, "N", "axial force below it"))
-
-    def prepare(self) -> None:
-        self._zeros = np.zeros(self.strips.n)
-
-    def density(self, depth):
-        """Density (kg/m³): 0."""
-        return self._zeros
 
     def strip_forces(self, k):
         """The axial force (N) on every strip once the nose strip is below ``step_depth``."""
