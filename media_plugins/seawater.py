@@ -50,7 +50,7 @@ import numpy as np
 from strike_fmu.coefficients import Coefficient, CoefficientTable
 from strike_fmu.constants import PHYSICAL_CONSTANTS
 from strike_fmu.events import Event
-from strike_fmu.frames import rotation_matrix
+from strike_fmu.frames import axis_z_of, rotation_matrix
 from strike_fmu.immersion import highest_point
 from strike_fmu.hookspecs import hookimpl
 from strike_fmu.media import (Medium, Parameter, lamb_added_mass_coefficients,
@@ -582,8 +582,7 @@ class Seawater(Medium):
         r, rdot = float(s[0]), float(s[1])
         if r <= 0.0 or self.phase(t) != "sealed":
             return np.zeros(2)
-        q0, q1, q2, q3 = y[6:10]
-        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        axis_z = axis_z_of(y[6:10])
         depth = max(-(y[2] + self.strips.eta_back[-1] * axis_z), 0.0)
         p_inf = _P_ATM + self.rho * self.g * depth
         rddot = float(bubble_law.rayleigh_plesset_rhs(

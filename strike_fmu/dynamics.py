@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from .frames import QUATERNION_NORM_GAIN
+from .frames import QUATERNION_NORM_GAIN, axis_z_of
 from .immersion import lowest_point, strip_fractions_below
 from .media import StripKinematics
 
@@ -213,11 +213,13 @@ class BodyDynamics:
 
     def reach_interfaces_below(self, y) -> None:
         """Mark as reached every interface that the body's lowest point lies at or below."""
-        q0, q1, q2, q3 = y[6:10]
-        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        low = float(self.lowest_z(y[2], axis_z))
+        low = self.lowest_of_state(y)
         self.interfaces_reached = [self.interfaces_reached[0] or low <= 0.0,
                                    self.interfaces_reached[1] or low <= self.seabed_z]
+
+    def lowest_of_state(self, y) -> float:
+        """Height (m) of the body's lowest point for the state ``y``."""
+        return float(self.lowest_z(float(y[2]), axis_z_of(y[6:10])))
 
     def lowest_z(self, z_cm, axis_z):
         """Height (m) of the body's lowest point."""

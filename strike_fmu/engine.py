@@ -23,7 +23,7 @@ from scipy.optimize import brentq
 from .burial import burial_measures
 from .dynamics import BodyDynamics, NonFiniteStateError
 from .events import standard_events
-from .frames import quat_from_pitch_heading
+from .frames import axis_z_of, quat_from_pitch_heading
 from .immersion import fraction_below, highest_point
 
 MEDIUM_NAMES = ("air", "water", "sediment")
@@ -196,9 +196,7 @@ class Simulation:
     # ------------------------------------------------------------------ public
     def medium_code(self, y) -> int:
         """Medium (0 air, 1 water, 2 sediment) of the body's lowest point for state ``y``."""
-        q0, q1, q2, q3 = y[6:10]
-        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        low = float(self.dynamics.lowest_z(y[2], axis_z))
+        low = self.dynamics.lowest_of_state(y)
         if low < self.dynamics.seabed_z:
             return 2
         return 1 if low < 0.0 else 0
@@ -366,8 +364,7 @@ class Simulation:
     def _strip_height(self, y) -> float:
         """Smallest vertical extent (m) of a strip for state ``y``: the depth over which one
         strip goes from dry to immersed (length × |axis_z| + diameter × horizontal part)."""
-        q0, q1, q2, q3 = y[6:10].tolist()
-        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        axis_z = axis_z_of(y[6:10])
         horizontal = math.sqrt(max(1.0 - axis_z * axis_z, 0.0))
         extent = self.strips.length * abs(axis_z) + 2.0 * self.strips.radius * horizontal
         return float(extent.min())

@@ -48,11 +48,7 @@ def standard_events(dynamics, rest_speed: float) -> list[Event]:
     """
     half_length = max(abs(dynamics.eta_nose), abs(dynamics.eta_tail))
 
-    def lowest(y):
-        q0, q1, q2, q3 = y[6:10]
-        n = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
-        axis_z = 2.0 * (q1 * q3 - q0 * q2) / n
-        return float(dynamics.lowest_z(y[2], axis_z))
+    lowest = dynamics.lowest_of_state
 
     def water_entry(t, y):
         return lowest(y)

@@ -577,9 +577,7 @@ def water_column_values(sim, y, lowest: float | None = None) -> dict[str, Any]:
     d = sim.dynamics
     columns = {}
     if lowest is None:  # height (m) of the body's lowest point
-        q0, q1, q2, q3 = y[6:10].tolist()
-        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        lowest = d.lowest_z(float(y[2]), axis_z)
+        lowest = d.lowest_of_state(y)
     if y[2] < 0.0 or lowest < 0.0:
         for medium in d.media:
             diagnose = getattr(medium, "diagnostics", None)
@@ -739,10 +737,7 @@ def result_from_outputs(scenario, columns: Mapping[str, np.ndarray], registry=No
     at_rest = np.asarray(columns["body.at_rest"], dtype=bool)
     d = sim.dynamics
 
-    def lowest(y):
-        q0, q1, q2, q3 = y[6:10]
-        axis_z = 2.0 * (q1 * q3 - q0 * q2) / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        return float(d.lowest_z(y[2], axis_z))
+    lowest = d.lowest_of_state
 
     events = [EventRecord("release", float(T[0]), event_values(sim, T[0], Y[0]))]
     extra_t, extra_y = [], []

@@ -90,6 +90,13 @@ def body_axis(q) -> np.ndarray:
     return rotation_matrix(q)[:, 0]
 
 
+def axis_z_of(q) -> float:
+    """Vertical (E-frame z) component (1) of the unit body axis for the quaternion ``q``
+    (w, x, y, z; need not be normalised): −1 nose straight down."""
+    w, x, y, z = (float(c) for c in q)
+    return 2.0 * (x * z - w * y) / (w * w + x * x + y * y + z * z)
+
+
 def pitch_of_axis(axis) -> float:
     """Pitch (rad): body axis below horizontal, nose-down positive, from the E-frame axis."""
     return -math.asin(max(-1.0, min(1.0, axis[2] / math.sqrt(axis[0]**2 + axis[1]**2 + axis[2]**2))))
